@@ -86,6 +86,7 @@ static double bench_now(void) {
 typedef struct {
   const char *label;
   int baseline;        /* 1: bench_nh_umat */
+  int full;            /* 1: qrh_eval (full qrh_point record); 0: qrh_eval_cauchy */
   qrh_material m;
 } bench_variant;
 
@@ -100,12 +101,18 @@ static double bench_pass(const bench_variant *v, const double *F, int n, int tan
       if (bench_nh_umat(props, F + 9 * k, s, tangent ? d : NULL)) return -1;
       acc += s[0] + (tangent ? d[7] : 0.0);
     }
-  } else {
+  } else if (v->full) {
     qrh_point pt;
     const unsigned want = tangent ? QRH_WANT_DDSDDE : 0u;
     for (int k = 0; k < n; k++) {
       if (qrh_eval(&v->m, F + 9 * k, want, &pt, NULL)) return -1;
       acc += pt.cauchy[0] + pt.ddsdde[7];
+    }
+  } else {
+    double s[6], d[36] = {0}, w;
+    for (int k = 0; k < n; k++) {
+      if (qrh_eval_cauchy(&v->m, F + 9 * k, &w, s, tangent ? d : NULL, NULL)) return -1;
+      acc += s[0] + d[7];
     }
   }
   double t1 = bench_now();
@@ -135,11 +142,13 @@ static double bench_agree(const bench_variant *a, const bench_variant *b, const 
     for (int w = 0; w < 2; w++) {
       if (vv[w]->baseline) {
         if (bench_nh_umat(props, F + 9 * k, out[w], out[w] + 6)) *fail = 1;
-      } else {
+      } else if (vv[w]->full) {
         qrh_point pt;
         if (qrh_eval(&vv[w]->m, F + 9 * k, QRH_WANT_DDSDDE, &pt, NULL)) *fail = 1;
         memcpy(out[w], pt.cauchy, sizeof pt.cauchy);
         memcpy(out[w] + 6, pt.ddsdde, sizeof pt.ddsdde);
+      } else {
+        if (qrh_eval_cauchy(&vv[w]->m, F + 9 * k, NULL, out[w], out[w] + 6, NULL)) *fail = 1;
       }
     }
     double ms = 0, mt = 0, es = 0, et = 0;
@@ -170,10 +179,11 @@ static void bench_cpu(char *buf, size_t len) {
 }
 
 static int bench_setup(bench_variant *v, const char *label, const char *model,
-                       const char *kase, int lapack, const double *p, int np) {
+                       const char *kase, int lapack, int full, const double *p, int np) {
   qrh_error e;
   v->label = label;
   v->baseline = 0;
+  v->full = full;
   if (qrh_material_init(&v->m, model, kase, p, np, &e) ||
       (lapack && qrh_material_set_qr_method(&v->m, QRH_QR_LAPACK, &e)))
     return cli_fail("bench", "%s: %s", label, e.msg);
@@ -215,14 +225,23 @@ int cli_bench(int argc, char **argv) {
   int nv = 0, rc = 0;
   v[nv].label = "(a)  baseline neo-Hookean, UMAT style";
   v[nv++].baseline = 1;
-  rc |= bench_setup(&v[nv++], "(a') neo-hookean (classical) qrh_eval", "neo-hookean", NULL, 0, nhp, 2);
-  rc |= bench_setup(&v[nv++], "(b)  qr-neo-hookean II.1", "qr-neo-hookean", "II.1", 0, nhp, 2);
-  rc |= bench_setup(&v[nv++], "(c)  qr-separable I.1", "qr-separable", "I.1", 0, sep, 5);
-  rc |= bench_setup(&v[nv++], "(c)  qr-separable I.7", "qr-separable", "I.7", 0, sep, 5);
-  rc |= bench_setup(&v[nv++], "(c)  qr-separable II.9", "qr-separable", "II.9", 0, sep, 5);
-  rc |= bench_setup(&v[nv++], "(d)  qr-separable I.1 LAPACK QR", "qr-separable", "I.1", 1, sep, 5);
-  rc |= bench_setup(&v[nv++], "(d)  qr-separable I.7 LAPACK QR", "qr-separable", "I.7", 1, sep, 5);
-  rc |= bench_setup(&v[nv++], "(d)  qr-separable II.9 LAPACK QR", "qr-separable", "II.9", 1, sep, 5);
+  rc |= bench_setup(&v[nv++], "(a') neo-hookean (classical)", "neo-hookean", NULL, 0, 0, nhp, 2);
+  rc |= bench_setup(&v[nv++], "(b)  qr-neo-hookean II.1", "qr-neo-hookean", "II.1", 0, 0, nhp, 2);
+  rc |= bench_setup(&v[nv++], "(c)  qr-separable I.1", "qr-separable", "I.1", 0, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(c)  qr-separable I.7", "qr-separable", "I.7", 0, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(c)  qr-separable II.9", "qr-separable", "II.9", 0, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(d)  qr-separable I.1 LAPACK QR", "qr-separable", "I.1", 1, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(d)  qr-separable I.7 LAPACK QR", "qr-separable", "I.7", 1, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(d)  qr-separable II.9 LAPACK QR", "qr-separable", "II.9", 1, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1, qrh_eval record", "qr-separable", "I.1", 0, 1, sep, 5);
+  rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1 generic route", "qr-separable", "I.1", 0, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(e)  qr-neo-hookean II.1, qrh_eval record", "qr-neo-hookean", "II.1", 0, 1, nhp, 2);
+  /* (e) generic route: the same descriptor without its fused separable form */
+  static qrh_model_type generic;
+  generic = qrh_model_qr_separable;
+  generic.separable = NULL;
+  generic.separable_cx = NULL;
+  v[nv - 2].m.type = &generic;
   const int first_c = 3, last_c = 5;
   if (rc) {
     free(F);

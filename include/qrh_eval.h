@@ -51,6 +51,20 @@ typedef struct qrh_point {
 int qrh_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point *out,
              qrh_error *err);
 
+/* The UMAT path: Cauchy stress sigma[6] and, when ddsdde is non-NULL, the Abaqus NLGEOM
+ * tangent (as qrh_eval's ddsdde), with the energy in *W (W may be NULL) and nothing
+ * else: no qrh_point record, no PK2, separable models through their fused form. Agrees
+ * with qrh_eval to round-off (tests/test_core_stress.c). Same errors as qrh_eval; on
+ * error sigma, ddsdde and *W are zero. */
+int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double sigma[6],
+                    double ddsdde[36], qrh_error *err);
+
+/* Many points through qrh_eval_cauchy: F is n x 9, W n (may be NULL), sigma n x 6,
+ * ddsdde n x 36 (NULL: stress only). Stops at the first error, returns it with
+ * *ifail = its index (n when all succeeded); points before it are filled. */
+int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *W,
+                         double *sigma, double *ddsdde, int *ifail, qrh_error *err);
+
 /* Total-Lagrangian evaluation from the right Cauchy-Green tensor C (Voigt c[6], global
  * frame): fills J, lambda, gamma, energy, R, pk2 and (if QRH_WANT_MATERIAL) material;
  * tau and cauchy are returned for the rotation-free representative F = R (Q = I).

@@ -68,6 +68,25 @@ typedef int (*qrh_energy_qr_fn)(const qrh_material *m, const double v[7], double
 typedef int (*qrh_response_fn)(const qrh_material *m, const double F[9], double *W,
                                double tau[6], double ctau[36]);
 
+/* Optional fused form of a QR-kind energy that is separable in the QR variables
+ * (THEORY.md section 6),
+ *   W = U(J) + sum_i f_i(e_i) + sum_c h_c(g_c),   e_i = ln l_i (e1 + e2 + e3 = 0),
+ *   c = 12, 13, 23 (g[0], g[1], g[2]).
+ * The model returns W and the scalar derivatives below; the library assembles stress and
+ * tangent from them in closed form (src/separable_t.h) instead of the generic chain rule
+ * through dv and d2v. Only the deviatoric part of df enters (sum_i a_ij = 0), so a model
+ * may return f_i' minus any common constant: f_i' - f_i'(0) keeps full relative accuracy
+ * near l = 1. Must agree with the model's energy(); tests check both routes. */
+typedef struct qrh_sep_terms {
+  double W;
+  double dU, d2U;       /* U'(J), U''(J) */
+  double df[3], d2f[3]; /* f_i'(e_i) (up to a common constant), f_i''(e_i) */
+  double dh[3], d2h[3]; /* h_c'(g_c), h_c''(g_c) */
+} qrh_sep_terms;
+/* tangent = 0: d2U, d2f, d2h need not be set. Returns QRH_OK or QRH_ERR_DOMAIN. */
+typedef int (*qrh_separable_fn)(const qrh_material *m, double J, const double e[3],
+                                const double g[3], int tangent, qrh_sep_terms *t);
+
 struct qrh_model_type {
   const char *name;          /* stable id: lower case, hyphenated ("qr-separable") */
   int id;                    /* stable integer id used in UMAT PROPS(1) */
@@ -86,6 +105,10 @@ struct qrh_model_type {
   void (*energy_cx)(void);
   void (*response_cx)(void);
   const void *config;        /* variant data shared by descriptors of one family */
+  /* Optional fused form (QR kind, separable energies; may be NULL) and its complex
+   * instance (type-erased like energy_cx). */
+  qrh_separable_fn separable;
+  void (*separable_cx)(void);
 };
 
 /* The registry: a NULL-terminated array of descriptors, in documentation order. */

@@ -37,6 +37,8 @@ const qrh_model_type qrh_model_qr_separable = {
     .uses_vol = 1,
     .energy = qrsep_energy,
     .energy_cx = QRH_CX_FN(qrsep_energy_cx),
+    .separable = qrsep_separable,
+    .separable_cx = QRH_CX_FN(qrsep_separable_cx),
 };
 #else
 
@@ -51,7 +53,8 @@ static int QFN(qrsep_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[
     H[0] = d2U;
   }
   for (int i = 1; i <= 3; i++) {
-    const QS em1 = QEXPM1(alpha * QLOG(v[i]));  /* l^alpha - 1 (one log, one expm1) */
+    const QS x = alpha * QLOG(v[i]);
+    const QS em1 = QEXPM1_FAST(x); /* l^alpha - 1 (one log, one exponential) */
     const QS la = 1.0 + em1;                      /* l^alpha */
     w += cs * em1;
     if (g) g[i] = cs * alpha * la / v[i];
@@ -59,19 +62,50 @@ static int QFN(qrsep_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[
   }
   for (int c = 4; c <= 6; c++) {
     QS x = v[c] * v[c];
-    const QS em1 = QEXPM1(beta * x); /* exp(beta g^2) - 1, shared by W, g and H */
+    const QS bx = beta * x;
+    const QS em1 = QEXPM1_FAST(bx); /* exp(beta g^2) - 1, shared by W, g and H */
     const QS e = 1.0 + em1;
     if (QRE(beta) > 0) {
       w += 0.5 * mus / beta * em1;
     } else { /* beta = 0 (a complex step may carry beta's imaginary part): series of
               * (exp(bx) - 1)/b = x (1 + bx/2 + (bx)^2/6), exact at b = 0 */
-      QS bx = beta * x;
       w += 0.5 * mus * x * (1.0 + bx / 2.0 + bx * bx / 6.0);
     }
     if (g) g[c] = mus * v[c] * e;
     if (H) H[8 * c] = mus * (1.0 + 2.0 * beta * x) * e;
   }
   *W = w;
+  return QRH_OK;
+}
+
+/* The same energy in the fused separable form (qrh_sep_terms, include/qrh_model.h):
+ * f(e) = cs (e^{alpha e} - 1), f' - cs alpha = cs alpha (e^{alpha e} - 1),
+ * f'' = cs alpha^2 e^{alpha e}; h(g) = mu_s/(2 beta) (e^{beta g^2} - 1),
+ * h' = mu_s g e^{beta g^2}, h'' = mu_s (1 + 2 beta g^2) e^{beta g^2}. */
+static int QFN(qrsep_separable)(const QMAT *m, QS J, const QS e[3], const QS g[3], int tangent,
+                                QSEPT *t) {
+  const QS mu = m->p[0], alpha = m->p[1], mus = m->p[2], beta = m->p[3], kappa = m->p[4];
+  const QS cs = 2.0 * mu / (alpha * alpha);
+  QS w = 0;
+  QFN(qrhi_vol)(m->vol, kappa, J, &w, &t->dU, &t->d2U);
+  for (int i = 0; i < 3; i++) {
+    const QS x = alpha * e[i];
+    const QS em1 = QEXPM1_FAST(x);
+    w += cs * em1;
+    t->df[i] = cs * alpha * em1;
+    if (tangent) t->d2f[i] = cs * alpha * alpha * (1.0 + em1);
+  }
+  for (int c = 0; c < 3; c++) {
+    const QS x = g[c] * g[c], bx = beta * x;
+    const QS em1 = QEXPM1_FAST(bx), ex = 1.0 + em1;
+    if (QRE(beta) > 0)
+      w += 0.5 * mus / beta * em1;
+    else /* beta = 0: the exact series, as in qrsep_energy */
+      w += 0.5 * mus * x * (1.0 + bx / 2.0 + bx * bx / 6.0);
+    t->dh[c] = mus * g[c] * ex;
+    if (tangent) t->d2h[c] = mus * (1.0 + 2.0 * bx) * ex;
+  }
+  t->W = w;
   return QRH_OK;
 }
 

@@ -87,6 +87,8 @@ static const qrhi_qrsep_config qrs_cfg[7] = {
       .energy = qrsf_energy,                                                        \
       .energy_cx = QRH_CX_FN(qrsf_energy_cx),                                       \
       .config = &qrs_cfg[k],                                                        \
+      .separable = qrsf_separable,                                                  \
+      .separable_cx = QRH_CX_FN(qrsf_separable_cx),                                 \
   }
 
 QRS_DESC(qrh_model_qr_separable_2, "qr-separable-2", 31,
@@ -141,7 +143,7 @@ static int QFN(qrsf_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[4
     } else {
       for (int t = 0; t < cf->nterm; t++) {
         const QS mu = p[2 * t], al = p[2 * t + 1];
-        const QS cs = 2.0 * mu / (al * al), em1 = QEXPM1(al * x); /* l^al - 1 */
+        const QS ax = al * x, cs = 2.0 * mu / (al * al), em1 = QEXPM1_FAST(ax); /* l^al - 1 */
         w += cs * em1;
         gi += cs * al * (1.0 + em1) * il;
         hi += cs * al * (al - 1.0) * (1.0 + em1) * il * il;
@@ -161,9 +163,9 @@ static int QFN(qrsf_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[4
       gc = y * (2.0 * q[0] + x * (4.0 * q[1] + 6.0 * x * q[2]));
       hc = 2.0 * q[0] + x * (12.0 * q[1] + 30.0 * x * q[2]);
     } else {
-      const QS mus = q[0], beta = q[1], bx = beta * x, e = QEXP(bx);
+      const QS mus = q[0], beta = q[1], bx = beta * x, em1 = QEXPM1_FAST(bx), e = 1.0 + em1;
       if (QRE(beta) > 0)
-        w += 0.5 * mus / beta * QEXPM1(bx);
+        w += 0.5 * mus / beta * em1;
       else /* beta = 0 (complex step may carry an imaginary part): exact series */
         w += 0.5 * mus * x * (1.0 + bx / 2.0 + bx * bx / 6.0);
       gc = mus * y * e;
@@ -173,6 +175,58 @@ static int QFN(qrsf_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[4
     if (H) H[8 * (4 + c)] = hc;
   }
   *W = w;
+  return QRH_OK;
+}
+
+/* The same energy in the fused separable form (include/qrh_model.h, qrh_sep_terms):
+ * Ogden type f(e) = sum_p cs_p (e^{alpha_p e} - 1), returned as f' - sum_p cs_p alpha_p
+ * (a common constant) for accuracy near l = 1; log-quadratic f = mu e^2. */
+static int QFN(qrsf_separable)(const QMAT *m, QS J, const QS e[3], const QS g[3], int tangent,
+                               QSEPT *t) {
+  const qrhi_qrsep_config *cf = (const qrhi_qrsep_config *)m->type->config;
+  const QS *p = m->p;
+  QS w = 0;
+  QFN(qrhi_vol)(m->vol, p[m->nparam - 1], J, &w, &t->dU, &t->d2U);
+  for (int i = 0; i < 3; i++) {
+    QS df = 0, d2f = 0;
+    if (cf->nterm == 0) {
+      w += p[0] * e[i] * e[i];
+      df = 2.0 * p[0] * e[i];
+      d2f = 2.0 * p[0];
+    } else {
+      for (int k = 0; k < cf->nterm; k++) {
+        const QS mu = p[2 * k], al = p[2 * k + 1], x = al * e[i];
+        const QS cs = 2.0 * mu / (al * al), em1 = QEXPM1_FAST(x);
+        w += cs * em1;
+        df += cs * al * em1;
+        d2f += cs * al * al * (1.0 + em1);
+      }
+    }
+    t->df[i] = df;
+    if (tangent) t->d2f[i] = d2f;
+  }
+  const int s0 = qrhi_qrsep_shear0(cf), ns = qrhi_qrsep_nshear(cf);
+  for (int c = 0; c < 3; c++) {
+    const QS *q = p + s0 + (cf->per_comp ? c * ns : 0);
+    const QS y = g[c], x = y * y;
+    QS hc, h2;
+    if (cf->shear == QRHI_SHEAR_POLY) {
+      w += x * (q[0] + x * (q[1] + x * q[2]));
+      hc = y * (2.0 * q[0] + x * (4.0 * q[1] + 6.0 * x * q[2]));
+      h2 = 2.0 * q[0] + x * (12.0 * q[1] + 30.0 * x * q[2]);
+    } else {
+      const QS mus = q[0], beta = q[1], bx = beta * x, em1 = QEXPM1_FAST(bx), ex = 1.0 + em1;
+      if (QRE(beta) > 0)
+        w += 0.5 * mus / beta * em1;
+      else /* beta = 0: the exact series, as in qrsf_energy */
+        w += 0.5 * mus * x * (1.0 + bx / 2.0 + bx * bx / 6.0);
+      hc = mus * y * ex;
+      h2 = mus * (1.0 + 2.0 * bx) * ex;
+    }
+    t->dh[c] = hc;
+    if (tangent) t->d2h[c] = h2;
+  }
+  t->W = w;
   return QRH_OK;
 }
 

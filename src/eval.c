@@ -32,6 +32,60 @@ int qrh_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point 
   return qrhi_eval(m, F, want, out, err);
 }
 
+int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double sigma[6],
+                    double ddsdde[36], qrh_error *err) {
+  int st = check_material(m, err);
+  if (st == QRH_OK && (!F || !sigma))
+    st = qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_cauchy: NULL F or sigma");
+  double Q[9], Qg[9], r[6], w = 0, th[6], ch[36];
+  if (st == QRH_OK) st = eval_frame(m, F, Q, Qg, r, err);
+  if (st == QRH_OK && qrhi_eval_qframe(m, r, &w, NULL, th, ddsdde ? ch : NULL) != QRH_OK)
+    st = qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
+                       m->type->name, r[0] * r[1] * r[2]);
+  if (st == QRH_OK) {
+    /* sigma = Qg tau^ Qg^T / J; DDSDDE = M(Qg) ctau M(Qg)^T / J (qrh_eval.h step 4) */
+    const double iJ = 1.0 / (r[0] * r[1] * r[2]);
+    double t[6];
+    sym_rotate(Qg, th, t);
+    double z = w * 0.0;
+    for (int k = 0; k < 6; k++) sigma[k] = t[k] * iJ, z += sigma[k] * 0.0;
+    if (ddsdde) {
+      double MQ[36];
+      qrhi_sym_push(Qg, MQ);
+      qrhi_tangent_rotate_sym(MQ, ch, iJ, ddsdde);
+      for (int k = 0; k < 36; k++) z += ddsdde[k] * 0.0;
+    }
+    if (isfinite(z)) {
+      if (W) *W = w;
+      return QRH_OK;
+    }
+    st = qrh_error_set(err, QRH_ERR_DOMAIN,
+                       "model %s: non-finite stress or tangent (overflow) at J = %.6g",
+                       m->type->name, r[0] * r[1] * r[2]);
+  }
+  if (W) *W = 0;
+  if (sigma) memset(sigma, 0, 6 * sizeof *sigma);
+  if (ddsdde) memset(ddsdde, 0, 36 * sizeof *ddsdde);
+  return st;
+}
+
+int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *W,
+                         double *sigma, double *ddsdde, int *ifail, qrh_error *err) {
+  if (ifail) *ifail = 0;
+  if (n < 0 || (n > 0 && (!F || !sigma)))
+    return qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_cauchy_many: bad arguments (n = %d)", n);
+  for (int k = 0; k < n; k++) {
+    int st = qrh_eval_cauchy(m, F + 9 * k, W ? W + k : NULL, sigma + 6 * k,
+                             ddsdde ? ddsdde + 36 * k : NULL, err);
+    if (st != QRH_OK) {
+      if (ifail) *ifail = k;
+      return st;
+    }
+  }
+  if (ifail) *ifail = n;
+  return QRH_OK;
+}
+
 int qrh_eval_C(const qrh_material *m, const double c[6], unsigned want, qrh_point *out,
                qrh_error *err) {
   if (!out) return qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_C: NULL output");

@@ -64,6 +64,26 @@ void QFN(qrhi_tangent_rotate)(const QS M[36], const QS t[36], QS out[36]) {
     }
 }
 
+/* out = s M t M^T for symmetric t (the Jaumann tangent of a hyperelastic energy is):
+ * tmp = s M t in full, then only the upper triangle of tmp M^T, mirrored. */
+void QFN(qrhi_tangent_rotate_sym)(const QS M[36], const QS t[36], QS s, QS out[36]) {
+  QS tmp[36];
+  for (int I = 0; I < 6; I++) {
+    QS row[6] = {0, 0, 0, 0, 0, 0};
+    QRH_UNROLL(6) for (int P = 0; P < 6; P++) {
+      const QS a = M[6 * I + P];
+      QRH_UNROLL(6) for (int K = 0; K < 6; K++) row[K] += a * t[6 * P + K];
+    }
+    QRH_UNROLL(6) for (int K = 0; K < 6; K++) tmp[6 * I + K] = s * row[K];
+  }
+  for (int I = 0; I < 6; I++)
+    for (int K = I; K < 6; K++) {
+      QS x = 0;
+      QRH_UNROLL(6) for (int P = 0; P < 6; P++) x += tmp[6 * I + P] * M[6 * K + P];
+      out[6 * I + K] = out[6 * K + I] = x;
+    }
+}
+
 /* Inverse of upper-triangular R (r[6] layout) as a full row-major 3x3. */
 void QFN(qrhi_upper_inverse)(const QS r[6], QS ri[9]) {
   QS a = 1.0 / r[0], d = 1.0 / r[1], f = 1.0 / r[2];
@@ -110,50 +130,49 @@ static void QFN(upper_from_r)(const QS r[6], QS R3[9]) {
   R3[6] = 0;    R3[7] = 0;    R3[8] = r[2];
 }
 
-/* Jaumann tangent of Kirchhoff stress in the Q frame (THEORY section 5), column m for
- * the unit engineering strain rate D^(m): with U = R' R^-1 (upper triangular),
- * U = e_i (x) e_j for m = (i, j), so R' = e_i (x) (row j of R); the Gram spin relative to
- * the material spin is -Z, Z = skew(U); the column is
- *   d tau^ [G' = Hr r', R'] - Z tau^ + tau^ Z. */
-static void QFN(ctau_from_hessian)(const QS R3[9], const QS G3[9], const QS Hr[36],
-                                   const QS tau[6], QS ctau[36]) {
-  QS t[9];
-  for (int I = 0; I < 6; I++) t[3 * QFN(vi)[I] + QFN(vj)[I]] = t[3 * QFN(vj)[I] + QFN(vi)[I]] = tau[I];
-  /* r' of column m = (i, j) is row j of R placed in row i, nonzero at r-index (i, k),
-   * k >= j; gd = Hr r' over those (at most 3) entries (Hr symmetric: columns of Hr). */
-  static const int ridx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
-  for (int m = 0; m < 6; m++) {
-    const int i = QFN(vi)[m], j = QFN(vj)[m];
-    QS Rd3[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    for (int k = j; k < 3; k++) Rd3[3 * i + k] = R3[3 * j + k];
-    QS gd[6] = {0, 0, 0, 0, 0, 0};
-    for (int k = j; k < 3; k++) {
-      const QS x = R3[3 * j + k];
-      const QS *h = Hr + 6 * ridx[i][k];
-      QRH_UNROLL(6) for (int a = 0; a < 6; a++) gd[a] += h[a] * x;
-    }
-    QS Gd3[9];
-    QFN(upper_from_r)(gd, Gd3);
-    QS a[6], b[6];
-    QFN(tau_from_gradient)(Gd3, R3, a);
-    QFN(tau_from_gradient)(G3, Rd3, b);
-    QRH_UNROLL(6) for (int I = 0; I < 6; I++) ctau[6 * I + m] = a[I] + b[I];
-    if (i != j) {
-      /* + (tau Z - Z tau), Z_ij = 1/2, Z_ji = -1/2: with T = tau Z (column j = t_.i / 2,
-       * column i = -t_.j / 2) and Z tau = -T^T, the term is T + T^T. */
-      QS T[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-      for (int p = 0; p < 3; p++) T[3 * p + j] = 0.5 * t[3 * p + i], T[3 * p + i] = -0.5 * t[3 * p + j];
-      for (int I = 0; I < 6; I++) {
-        const int p = QFN(vi)[I], q = QFN(vj)[I];
-        ctau[6 * I + m] += T[3 * p + q] + T[3 * q + p];
-      }
-    }
-  }
+/* y = T x, T the linear map from a gradient G (r layout) to tau^ (Voigt) at fixed R:
+ * tau^_ij = sum_{k >= j} G_ik R_jk (THEORY section 4); 10 nonzero coefficients. */
+static inline void QFN(tau_map)(const QS r[6], const QS *x, int stride, QS *y) {
+  const QS x0 = x[0], x1 = x[stride], x2 = x[2 * stride], x3 = x[3 * stride],
+           x4 = x[4 * stride], x5 = x[5 * stride];
+  y[0] = r[0] * x0 + r[3] * x3 + r[4] * x4;
+  y[stride] = r[1] * x1 + r[5] * x5;
+  y[2 * stride] = r[2] * x2;
+  y[3 * stride] = r[1] * x3 + r[5] * x4;
+  y[4 * stride] = r[2] * x4;
+  y[5 * stride] = r[2] * x5;
 }
 
-/* Model at F = R in the Q frame: W, v, tau^ and (ctau non-NULL) the Jaumann tangent. */
-int QFN(qrhi_eval_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
-                          QS ctau[36]) {
+/* Jaumann tangent of Kirchhoff stress in the Q frame (THEORY section 5). Column m = (i, j)
+ * of the unit engineering strain rate D^(m) has U = R' R^-1 = e_i (x) e_j, R' = e_i (x)
+ * (row j of R), Gram spin = material spin - Z, Z = skew(U), and
+ *   ctau e_m = d tau^ [G' = Hr r', R'] - Z tau^ + tau^ Z.
+ * r' of column m is row m of T (r'.G = tau^_ij(G)), so the first part is T Hr T^T; the
+ * rest is linear in tau^ alone: the R' term puts tau^_pj at (p, i) for p <= i, and the
+ * spin term adds 1/2 (t_pi d_qj - t_pj d_qi + t_qi d_pj - t_qj d_pi), together S(tau^)
+ * below (symmetric). Hence ctau = T Hr T^T + S(tau^), symmetric like Hr. */
+static void QFN(ctau_from_hessian)(const QS r[6], const QS Hr[36], const QS tau[6],
+                                   QS ctau[36]) {
+  QS TH[36];
+  QRH_UNROLL(6) for (int c = 0; c < 6; c++) QFN(tau_map)(r, Hr + c, 6, TH + c); /* T Hr */
+  QRH_UNROLL(6) for (int m = 0; m < 6; m++) QFN(tau_map)(r, TH + 6 * m, 1, ctau + 6 * m);
+  const QS t11 = tau[0], t22 = tau[1], t33 = tau[2], t12 = tau[3], t13 = tau[4], t23 = tau[5];
+  const QS S[36] = {
+      t11, 0,   0,   0,                 0,                 0,
+      0,   t22, 0,   t12,               0,                 0,
+      0,   0,   t33, 0,                 t13,               t23,
+      0,   t12, 0,   0.5 * (t11 - t22), -0.5 * t23,        0.5 * t13,
+      0,   0,   t13, -0.5 * t23,        0.5 * (t11 - t33), 0.5 * t12,
+      0,   0,   t23, 0.5 * t13,         0.5 * t12,         0.5 * (t22 - t33)};
+  QRH_UNROLL(36) for (int k = 0; k < 36; k++) ctau[k] += S[k];
+}
+
+#include "separable_t.h"
+
+/* Model at F = R in the Q frame: W, v, tau^ and (ctau non-NULL) the Jaumann tangent, by
+ * the generic chain rule through the case's parameter map (every model). */
+int QFN(qrhi_eval_qframe_generic)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
+                                  QS ctau[36]) {
   QS R3[9];
   QFN(upper_from_r)(r, R3);
   if (m->type->kind == QRH_KIND_DIRECT) {
@@ -253,8 +272,21 @@ int QFN(qrhi_eval_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6
       QRH_UNROLL(4) for (int c = 0; c < 4; c++) Hr[i5[c]] += g[5] * h5[i5[c]];
     }
   }
-  QFN(ctau_from_hessian)(R3, G3, Hr, tau, ctau);
+  QFN(ctau_from_hessian)(r, Hr, tau, ctau);
   return QRH_OK;
+}
+
+/* Model at F = R in the Q frame (v may be NULL): the fused route for separable energies
+ * (separable_t.h), else the generic one. */
+int QFN(qrhi_eval_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
+                          QS ctau[36]) {
+#ifdef QRH_CX
+  if (m->type->separable_cx) return QFN(sep_qframe)(m, r, W, v, tau, ctau);
+#else
+  if (m->type->separable) return QFN(sep_qframe)(m, r, W, v, tau, ctau);
+#endif
+  QS vl[7];
+  return QFN(qrhi_eval_qframe_generic)(m, r, W, v ? v : vl, tau, ctau);
 }
 
 static inline int QFN(fail_zero)(QPOINT *out, int status) {
@@ -275,16 +307,17 @@ static void QFN(sym_rotate)(const QS A[9], const QS x[6], QS y[6]) {
   }
 }
 
-/* Everything at F (global frame): see qrh_eval.h. On error out is all zero. */
-int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
-                   qrh_error *err) {
-  /* out is written field by field below; every error return zeroes it (FAILZ) and
-   * tangents that were not requested are zeroed explicitly. */
-#define FAILZ(status) QFN(fail_zero)(out, (status))
-  for (int k = 0; k < 9; k++)
-    if (!isfinite(QRE(F[k])))
-      return FAILZ(qrh_error_set(err, QRH_ERR_NONFINITE, "F(%d,%d) = %g is not finite", k / 3 + 1,
-                           k % 3 + 1, (double)QRE(F[k])));
+/* Steps 1-2 of qrh_eval.h: F finite, Fm = A^T F A, Fm = Q R, Qg = A Q (the rotation from
+ * the Q frame to the global frame). Sets err on failure. */
+static int QFN(eval_frame)(const QMAT *m, const QS F[9], QS Q[9], QS Qg[9], QS r[6],
+                           qrh_error *err) {
+  QS z = 0.0; /* x * 0 is NaN exactly when x is Inf or NaN: one branch on the fast path */
+  for (int k = 0; k < 9; k++) z += F[k] * 0.0;
+  if (!isfinite(QRE(z)))
+    for (int k = 0; k < 9; k++)
+      if (!isfinite(QRE(F[k])))
+        return qrh_error_set(err, QRH_ERR_NONFINITE, "F(%d,%d) = %g is not finite", k / 3 + 1,
+                             k % 3 + 1, (double)QRE(F[k]));
   QS Fm[9], t9[9], A[9], At[9];
   if (m->has_axes) { /* Fm = A^T F A */
     for (int k = 0; k < 9; k++) A[k] = m->axes[k];
@@ -294,7 +327,6 @@ int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
   } else {
     for (int k = 0; k < 9; k++) Fm[k] = F[k];
   }
-  QS Q[9], r[6];
   int st;
 #ifndef QRH_CX
   if (m->qr_method == QRH_QR_LAPACK)
@@ -302,26 +334,39 @@ int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
   else
 #endif
     st = QFN(qrhi_qr_gs)(Fm, Q, r);
-  if (st == QRH_ERR_LAPACK) return FAILZ(qrh_error_set(err, st, "LAPACK dgeqrf/dorgqr failed"));
+  if (st == QRH_ERR_LAPACK) return qrh_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
   if (st != QRH_OK) {
     double Fr[9];
     for (int k = 0; k < 9; k++) Fr[k] = QRE(F[k]);
-    return FAILZ(qrh_error_set(err, QRH_ERR_DOMAIN,
+    return qrh_error_set(err, QRH_ERR_DOMAIN,
                          "det F = %.6g must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
-                         qrh_det3(Fr), QRH_SINGULAR_TOL));
+                         qrh_det3(Fr), QRH_SINGULAR_TOL);
   }
+  if (m->has_axes)
+    QFN(qrhi_mat3_mul)(A, Q, Qg);
+  else
+    for (int k = 0; k < 9; k++) Qg[k] = Q[k];
+  return QRH_OK;
+}
+
+/* Everything at F (global frame): see qrh_eval.h. On error out is all zero. */
+int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
+                   qrh_error *err) {
+  /* out is written field by field below; every error return zeroes it (FAILZ) and
+   * tangents that were not requested are zeroed explicitly. */
+#define FAILZ(status) QFN(fail_zero)(out, (status))
+  QS Q[9], Qg[9], r[6], A[9];
+  int st = QFN(eval_frame)(m, F, Q, Qg, r, err);
+  if (st != QRH_OK) return FAILZ(st);
+  for (int k = 0; k < 9; k++) A[k] = m->axes[k];
   const int tang = (want & QRH_WANT_ALL) != 0;
   QS W, v[7], th[6], ch[36];
   st = QFN(qrhi_eval_qframe)(m, r, &W, v, th, tang ? ch : NULL);
   if (st != QRH_OK)
     return FAILZ(qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
                          m->type->name, (double)QRE(v[0])));
-  /* Rotation to the global frame: A Q (material axes, then Gram rotation). */
-  QS Qg[9], MQ[36];
-  if (m->has_axes)
-    QFN(qrhi_mat3_mul)(A, Q, Qg);
-  else
-    for (int k = 0; k < 9; k++) Qg[k] = Q[k];
+  /* Rotation to the global frame: Qg = A Q (material axes, then Gram rotation). */
+  QS MQ[36];
   if (want & (QRH_WANT_DDSDDE | QRH_WANT_SPATIAL)) QFN(qrhi_sym_push)(Qg, MQ);
   out->J = v[0];
   for (int k = 0; k < 3; k++) out->lambda[k] = v[1 + k], out->gamma[k] = v[4 + k];

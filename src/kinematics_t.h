@@ -11,7 +11,8 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   const QS f3[3] = {F[2], F[5], F[8]};
   QS n1 = QSQRT(f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2]);
   if (!(QRE(n1) > 0)) return QRH_ERR_DOMAIN;
-  const QS q1[3] = {f1[0] / n1, f1[1] / n1, f1[2] / n1};
+  const QS i1 = 1.0 / n1;
+  const QS q1[3] = {f1[0] * i1, f1[1] * i1, f1[2] * i1};
   QS r12 = q1[0] * f2[0] + q1[1] * f2[1] + q1[2] * f2[2];
   QS r13 = q1[0] * f3[0] + q1[1] * f3[1] + q1[2] * f3[2];
   QS v2[3] = {f2[0] - r12 * q1[0], f2[1] - r12 * q1[1], f2[2] - r12 * q1[2]};
@@ -20,7 +21,8 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   r12 += c;
   QS n2 = QSQRT(v2[0] * v2[0] + v2[1] * v2[1] + v2[2] * v2[2]);
   if (!(QRE(n2) > 0)) return QRH_ERR_DOMAIN;
-  const QS q2[3] = {v2[0] / n2, v2[1] / n2, v2[2] / n2};
+  const QS i2 = 1.0 / n2;
+  const QS q2[3] = {v2[0] * i2, v2[1] * i2, v2[2] * i2};
   QS r23 = q2[0] * f3[0] + q2[1] * f3[1] + q2[2] * f3[2];
   const QS q3[3] = {q1[1] * q2[2] - q1[2] * q2[1], q1[2] * q2[0] - q1[0] * q2[2],
                     q1[0] * q2[1] - q1[1] * q2[0]};

@@ -42,6 +42,13 @@ typedef int (*qrh_energy_qr_cx_fn)(const qrhi_material_cx *m, const qrh_cx v[7],
 typedef int (*qrh_response_cx_fn)(const qrhi_material_cx *m, const qrh_cx F[9], qrh_cx *W,
                                   qrh_cx tau[6], qrh_cx ctau[36]);
 
+/* Complex mirror of qrh_sep_terms and the separable energy signature. */
+typedef struct qrhi_sep_terms_cx {
+  qrh_cx W, dU, d2U, df[3], d2f[3], dh[3], d2h[3];
+} qrhi_sep_terms_cx;
+typedef int (*qrh_separable_cx_fn)(const qrhi_material_cx *m, qrh_cx J, const qrh_cx e[3],
+                                   const qrh_cx g[3], int tangent, qrhi_sep_terms_cx *t);
+
 int qrhi_qr_gs_cx(const qrh_cx F[9], qrh_cx Q[9], qrh_cx r[6]);
 void qrhi_case_params_cx(qrh_case_shape s, const qrh_cx r[6], qrh_cx v[7], qrh_cx dv[42],
                          qrh_cx d2v[252]);

@@ -33,9 +33,15 @@ int qrhi_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point
 int qrhi_eval_qframe(const qrh_material *m, const double r[6], double *W, double v[7],
                      double tau[6], double ctau[36]);
 
+/* The generic route only (v non-NULL), bypassing a model's fused separable form: the
+ * reference the fused route is tested against. */
+int qrhi_eval_qframe_generic(const qrh_material *m, const double r[6], double *W,
+                             double v[7], double tau[6], double ctau[36]);
+
 /* Dense helpers. */
 void qrhi_sym_push(const double A[9], double M[36]);
 void qrhi_tangent_rotate(const double M[36], const double t[36], double out[36]);
+void qrhi_tangent_rotate_sym(const double M[36], const double t[36], double s, double out[36]);
 void qrhi_mat3_mul(const double a[9], const double b[9], double c[9]);
 void qrhi_mat3_transpose(const double a[9], double t[9]);
 void qrhi_upper_inverse(const double r[6], double rinv[9]);

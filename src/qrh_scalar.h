@@ -21,6 +21,8 @@
 #undef QABS
 #undef QPOINT
 #undef QMAT
+#undef QSEPT
+#undef QEXPM1_FAST
 #ifdef QRH_CX
 #include <complex.h>
 #undef I /* complex.h's I would shadow our index names; use _Complex_I */
@@ -36,6 +38,7 @@
 #define QCBRT(x) cpow((x), 1.0 / 3.0)
 #define QPOINT qrhi_point_cx
 #define QMAT qrhi_material_cx
+#define QSEPT qrhi_sep_terms_cx
 #else
 #include <math.h>
 #define QS double
@@ -50,5 +53,9 @@
 #define QCBRT cbrt
 #define QPOINT qrh_point
 #define QMAT qrh_material
+#define QSEPT qrh_sep_terms
 #endif
 #define QABS(x) (QRE(x) < 0 ? -(x) : (x))
+/* e^x - 1 (x a plain variable): expm1 where it matters, |x| < 1/2 (relative accuracy
+ * near 0), else exp(x) - 1, which is within 3 ulp there and half the cost. */
+#define QEXPM1_FAST(x) (QRE(x) < 0.5 && QRE(x) > -0.5 ? QEXPM1(x) : QEXP(x) - 1.0)

@@ -302,14 +302,15 @@ static void run(const umat_call *u, int entry_mode) {
   double F[9];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) F[3 * i + j] = u->dfgrd1[i + 3 * j];
-  if (map != MAP3) {
-    if (qrh_eval(&m, F, QRH_WANT_DDSDDE, &pt, &e) != QRH_OK) {
+  if (map != MAP3) { /* the lean entry: Cauchy stress and DDSDDE only */
+    double sig[6], dd[36], w;
+    if (qrh_eval_cauchy(&m, F, &w, sig, dd, &e) != QRH_OK) {
       fail(u, &m, 1, map, e.msg);
       return;
     }
-    for (int k = 0; k < n; k++) u->stress[k] = pt.cauchy[map[k]];
-    put_tangent(u, map, pt.ddsdde);
-    *u->sse = pt.energy;
+    for (int k = 0; k < n; k++) u->stress[k] = sig[map[k]];
+    put_tangent(u, map, dd);
+    *u->sse = w;
     return;
   }
   /* Plane stress: Newton on F33 for tau33 = 0. With the 33 direction decoupled

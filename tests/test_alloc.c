@@ -116,6 +116,7 @@ static void test_eval_allocates_nothing(void **state) {
   }
   const double Fbad[9] = {1, 0, 0, 0, 1, 0, 0, 0, -1}; /* det F < 0: error path */
   static qrh_point many[NPT];
+  static double lean_w[NPT], lean_s[NPT][6], lean_d[NPT][36];
   long calls = 0, total_alloc = 0, total_free = 0, nbad = 0;
   const int nmodel = qrh_model_count();
   for (int mi = 0; mi < nmodel; mi++) {
@@ -154,12 +155,22 @@ static void test_eval_allocates_nothing(void **state) {
         if (qrh_eval_many(&m, NPT, &F[0][0], QRH_WANT_DDSDDE, many, &ifail, &e) != QRH_OK)
           nbad++;
         calls += NPT;
+        /* the lean entry and its array form (the UMAT path) */
+        for (int k = 0; k < NPT; k++) {
+          double sg[6], dd[36], w;
+          if (qrh_eval_cauchy(&m, F[k], &w, sg, k % 2 ? dd : NULL, &e) != QRH_OK) nbad++;
+          calls++;
+        }
+        (void)qrh_eval_cauchy(&m, Fbad, NULL, lean_s[0], lean_d[0], &e);
+        if (qrh_eval_cauchy_many(&m, NPT, &F[0][0], lean_w, &lean_s[0][0], &lean_d[0][0], &ifail, &e) != QRH_OK)
+          nbad++;
+        calls += NPT + 1;
         stop();
         total_alloc += n_alloc;
         total_free += n_free;
       }
   }
-  printf("qrh_eval/qrh_eval_C/qrh_eval_many calls: %ld, allocations %ld, frees %ld\n", calls,
+  printf("qrh_eval/qrh_eval_C/qrh_eval_many/qrh_eval_cauchy(_many) calls: %ld, allocations %ld, frees %ld\n", calls,
          total_alloc, total_free);
   qrh_report("alloc_calls_evaluated", (double)calls);
   qrh_report("alloc_count", (double)total_alloc);

@@ -10,6 +10,7 @@
 
 #include "qrh_test.h"
 #include "qrh_cx.h"
+#include "qrh_internal.h"
 
 static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
 static const char *const sample_cases[] = {"II.1", "I.2", "I.7", "II.9", "II.16", "II.24"};
@@ -413,6 +414,137 @@ static void test_errors(void **state) {
   assert_string_equal(qrh_status_string(QRH_ERR_DOMAIN), "domain error");
 }
 
+/* The fused separable route (src/separable_t.h) against the generic chain rule, in the Q
+ * frame, for every model that has one: all 36 cases, all three U(J), random R from
+ * stretches in [0.5, 2] and from F near I. Bound: 1e-12 relative to the largest entry
+ * (two independent codings; the stretch exponent amplifies round-off in ln l). */
+static double qrh_max_abs_diff(const double *a, const double *b, int n) {
+  double d = 0;
+  for (int k = 0; k < n; k++) d = fmax(d, fabs(a[k] - b[k]));
+  return d;
+}
+
+static void test_fused_vs_generic(void **state) {
+  (void)state;
+  qrh_rng rng = {4242};
+  double ws = 0, wt = 0, ww = 0, wn = 0;
+  int nmod = 0;
+  for (int mi = 0; qrh_models[mi]; mi++) {
+    const qrh_model_type *t = qrh_models[mi];
+    if (!t->separable) continue;
+    assert_non_null(t->separable_cx);
+    nmod++;
+    for (int ic = 0; ic < QRH_NCASES; ic++)
+      for (int vol = 0; vol < QRH_NVOL; vol++) {
+        qrh_material m;
+        setup(&m, t, qrh_case_table[ic].id);
+        if (t->uses_vol) assert_int_equal(qrh_material_set_vol(&m, vol, NULL), QRH_OK);
+        for (int n = 0; n < 8; n++) {
+          double F[9], Q[9], r[6];
+          if (n < 6) {
+            qrh_rng_deformation(&rng, 0.5, 2.0, F);
+          } else { /* near I: F = I + 1e-6 H */
+            for (int k = 0; k < 9; k++) F[k] = (k % 4 == 0) + 1e-6 * qrh_rng_uniform(&rng, -1, 1);
+          }
+          assert_int_equal(qrh_qr(F, QRH_QR_GRAM_SCHMIDT, Q, r, NULL), QRH_OK);
+          double Wa, Wb, va[7], vb[7], ta[6], tb[6], ca[36], cb[36];
+          assert_int_equal(qrhi_eval_qframe(&m, r, &Wa, va, ta, ca), QRH_OK);
+          assert_int_equal(qrhi_eval_qframe_generic(&m, r, &Wb, vb, tb, cb), QRH_OK);
+          /* near I the generic route carries round-off eps x modulus (it forms
+           * l^alpha = 1 + (l^alpha - 1)); the fused one does not: allow 4 eps |ctau| */
+          const double atol = 1e-12 * qrh_max_abs(tb, 6) + 4 * DBL_EPSILON * qrh_max_abs(cb, 36);
+          for (int k = 0; k < 6; k++) qrh_assert_close(ta[k], tb[k], 0, atol, "%s fused tau", t->name);
+          if (n < 6)
+            ws = fmax(ws, qrh_max_abs_diff(ta, tb, 6) / qrh_max_abs(tb, 6));
+          else
+            wn = fmax(wn, qrh_max_abs_diff(ta, tb, 6) / (DBL_EPSILON * qrh_max_abs(cb, 36)));
+          wt = fmax(wt, qrh_assert_close_array(ca, cb, 36, 0, 1e-12, t->name));
+          qrh_assert_close(Wa, Wb, 1e-12, atol, "%s fused W", t->name);
+          if (n < 6) ww = fmax(ww, fabs(Wa - Wb) / fabs(Wb));
+          for (int k = 0; k < 7; k++) qrh_assert_close(va[k], vb[k], 4 * DBL_EPSILON, 8 * DBL_EPSILON, "v");
+        }
+      }
+  }
+  assert_int_equal(nmod, 8); /* the qr-separable family */
+  qrh_report_max("fused_vs_generic.tau", ws, 1e-12);
+  qrh_report_max("fused_vs_generic.tau_near_I_in_eps_modulus", wn, 4);
+  qrh_report_max("fused_vs_generic.ctau", wt, 1e-12);
+  qrh_report_max("fused_vs_generic.energy", ww, 1e-12);
+}
+
+/* qrh_eval_cauchy (the UMAT path: fused route, symmetric rotation) against qrh_eval for
+ * every model, sample cases, with and without material axes; stress-only calls give the
+ * same sigma bit for bit; the array form equals single calls; errors zero the outputs. */
+static void test_eval_cauchy(void **state) {
+  (void)state;
+  qrh_rng rng = {99};
+  double wsig = 0, wdd = 0;
+  for (int mi = 0; qrh_models[mi]; mi++) {
+    const qrh_model_type *t = qrh_models[mi];
+    for (int ic = 0; ic < NSAMPLE; ic++)
+      for (int ax = 0; ax < 2; ax++) {
+        qrh_material m;
+        setup(&m, t, sample_cases[ic]);
+        if (ax) {
+          const double a[3] = {1, 0.4, -0.3}, b[3] = {0.2, 1, 0.5};
+          assert_int_equal(qrh_material_set_axes(&m, a, b, NULL), QRH_OK);
+        }
+        enum { NP = 6 };
+        double Fs[NP][9], W[NP], sg[NP][6], dd[NP][36];
+        for (int n = 0; n < NP; n++) {
+          qrh_rng_deformation(&rng, 0.6, 1.6, Fs[n]);
+          qrh_point x;
+          eval_ok(&m, Fs[n], QRH_WANT_DDSDDE, &x);
+          double s[6], d[36], w, s0[6], w0;
+          assert_int_equal(qrh_eval_cauchy(&m, Fs[n], &w, s, d, NULL), QRH_OK);
+          wsig = fmax(wsig, qrh_assert_close_array(s, x.cauchy, 6, 0, 1e-13, t->name));
+          wdd = fmax(wdd, qrh_assert_close_array(d, x.ddsdde, 36, 0, 1e-13, t->name));
+          qrh_assert_close(w, x.energy, 1e-13, 1e-13 * qrh_max_abs(x.tau, 6), "energy");
+          assert_int_equal(qrh_eval_cauchy(&m, Fs[n], &w0, s0, NULL, NULL), QRH_OK);
+          assert_memory_equal(s0, s, sizeof s);
+          assert_true(w0 == w);
+        }
+        int ifail = -1;
+        assert_int_equal(qrh_eval_cauchy_many(&m, NP, &Fs[0][0], W, &sg[0][0], &dd[0][0], &ifail, NULL), QRH_OK);
+        assert_int_equal(ifail, NP);
+        for (int n = 0; n < NP; n++) {
+          double s[6], d[36], w;
+          assert_int_equal(qrh_eval_cauchy(&m, Fs[n], &w, s, d, NULL), QRH_OK);
+          assert_memory_equal(sg[n], s, sizeof s);
+          assert_memory_equal(dd[n], d, sizeof d);
+          assert_true(W[n] == w);
+        }
+      }
+  }
+  qrh_report_max("eval_cauchy_vs_eval.sigma", wsig, 1e-13);
+  qrh_report_max("eval_cauchy_vs_eval.ddsdde", wdd, 1e-13);
+  /* errors: outputs zeroed, message names the cause */
+  qrh_material m;
+  setup(&m, &qrh_model_qr_separable, "II.1");
+  qrh_error e;
+  double s[6], d[36], w = 7;
+  const double Fneg[9] = {1, 0, 0, 0, 1, 0, 0, 0, -0.5}, Fnan[9] = {1, 0, 0, 0, INFINITY, 0, 0, 0, 1};
+  const double Fbig[9] = {1, 40, 0, 0, 1, 0, 0, 0, 1};
+  memset(s, 0x5a, sizeof s);
+  memset(d, 0x5a, sizeof d);
+  assert_int_equal(qrh_eval_cauchy(&m, Fneg, &w, s, d, &e), QRH_ERR_DOMAIN);
+  assert_non_null(strstr(e.msg, "det F"));
+  assert_true(w == 0.0 && s[0] == 0.0 && d[35] == 0.0);
+  assert_int_equal(qrh_eval_cauchy(&m, Fnan, NULL, s, NULL, &e), QRH_ERR_NONFINITE);
+  assert_non_null(strstr(e.msg, "F(2,2)"));
+  assert_int_equal(qrh_eval_cauchy(&m, Fbig, NULL, s, d, &e), QRH_ERR_DOMAIN);
+  assert_non_null(strstr(e.msg, "non-finite"));
+  assert_true(s[3] == 0.0 && d[21] == 0.0);
+  assert_int_equal(qrh_eval_cauchy(NULL, Fneg, NULL, s, d, &e), QRH_ERR_ARG);
+  assert_int_equal(qrh_eval_cauchy(&m, Fneg, NULL, NULL, d, &e), QRH_ERR_ARG);
+  const double Fs2[18] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 0, 0, 1, 0, 0, 0, -1};
+  double sg2[12], dd2[72];
+  int ifail = -1;
+  assert_int_equal(qrh_eval_cauchy_many(&m, 2, Fs2, NULL, sg2, dd2, &ifail, &e), QRH_ERR_DOMAIN);
+  assert_int_equal(ifail, 1);
+  assert_int_equal(qrh_eval_cauchy_many(&m, -1, Fs2, NULL, sg2, dd2, &ifail, &e), QRH_ERR_ARG);
+}
+
 /* `qrhyper eval` prints one JSON object with the documented keys; bad input exits 2 with
  * a one-line message. */
 static void test_cli_eval(void **state) {
@@ -450,6 +582,8 @@ int main(void) {
       cmocka_unit_test(test_eval_C_matches_eval),
       cmocka_unit_test(test_axes_objectivity_lapack),
       cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_fused_vs_generic),
+      cmocka_unit_test(test_eval_cauchy),
       cmocka_unit_test(test_cli_eval),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -104,6 +104,13 @@ static void encode(call_t *c, const qrh_material *m, int mode) {
 static const int MAP6[6] = {0, 1, 2, 3, 4, 5}, MAP4[4] = {0, 1, 2, 3}, MAP3[3] = {0, 1, 3};
 
 /* Compare the call's STRESS / DDSDDE with canonical s[6], t[36] on the NTENS subset. */
+/* The reference of the NLGEOM adapter: qrh_eval_cauchy, the entry it calls (its agreement
+ * with qrh_eval is tested in test_core_stress.c). */
+static int lean_eval(const qrh_material *m, const double F[9], qrh_point *pt, qrh_error *e) {
+  memset(pt, 0, sizeof *pt);
+  return qrh_eval_cauchy(m, F, &pt->energy, pt->cauchy, pt->ddsdde, e);
+}
+
 static double compare(const call_t *c, const int *map, const double s[6], const double t[36],
                       const char *what) {
   const int n = c->ntens;
@@ -154,14 +161,14 @@ static void test_nlgeom_ntens6_and_4(void **state) {
         random_F(&r, F);
         qrh_point pt;
         qrh_error e;
-        if (qrh_eval(&m, F, QRH_WANT_DDSDDE, &pt, &e)) fail_msg("%s", e.msg);
+        if (lean_eval(&m, F, &pt, &e)) fail_msg("%s", e.msg);
         call_t c;
         call_init(&c, 3, 3);
         encode(&c, &m, QRH_UMAT_AUTO);
         set_F(&c, F);
         call_umat(umat_, &c, "TISSUE");
         assert_true(*c.pnewdt == 1.0);
-        double w = compare(&c, MAP6, pt.cauchy, pt.ddsdde, "NTENS 6 vs qrh_eval");
+        double w = compare(&c, MAP6, pt.cauchy, pt.ddsdde, "NTENS 6 vs qrh_eval_cauchy");
         if (w > worst) worst = w;
         qrh_assert_close(*c.sse, pt.energy, 0, 0, "SSE");
         check_guards(&c);
@@ -176,13 +183,13 @@ static void test_nlgeom_ntens6_and_4(void **state) {
         double G[9] = {qrh_rng_uniform(&r, 0.8, 1.3), qrh_rng_uniform(&r, -0.3, 0.3), 0,
                        qrh_rng_uniform(&r, -0.3, 0.3), qrh_rng_uniform(&r, 0.8, 1.3), 0,
                        0, 0, qrh_rng_uniform(&r, 0.8, 1.2)};
-        if (qrh_eval(&m, G, QRH_WANT_DDSDDE, &pt, &e)) fail_msg("%s", e.msg);
+        if (lean_eval(&m, G, &pt, &e)) fail_msg("%s", e.msg);
         call_init(&c, 3, 1);
         encode(&c, &m, QRH_UMAT_NLGEOM);
         set_F(&c, G);
         call_umat(umat_, &c, "TISSUE");
         assert_true(*c.pnewdt == 1.0);
-        w = compare(&c, MAP4, pt.cauchy, pt.ddsdde, "NTENS 4 vs qrh_eval");
+        w = compare(&c, MAP4, pt.cauchy, pt.ddsdde, "NTENS 4 vs qrh_eval_cauchy");
         if (w > worst) worst = w;
         check_guards(&c);
       }

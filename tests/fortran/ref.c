@@ -26,7 +26,9 @@ int ref_eval(int model, const double *params, int np, int case_code, int tl, con
     double F[9];
     for (int i = 0; i < 3; i++)
       for (int j = 0; j < 3; j++) F[3 * i + j] = fcol[i + 3 * j];
-    st = qrh_eval(&m, F, QRH_WANT_DDSDDE, &pt, &err);
+    /* the entry the NLGEOM adapter calls */
+    memset(&pt, 0, sizeof pt);
+    st = qrh_eval_cauchy(&m, F, &pt.energy, pt.cauchy, pt.ddsdde, &err);
     s = pt.cauchy, t = pt.ddsdde;
   }
   if (st) return st;
