@@ -5,9 +5,9 @@
 #define QRHYPER_H
 
 #define QRH_VERSION_MAJOR 0
-#define QRH_VERSION_MINOR 1
+#define QRH_VERSION_MINOR 2
 #define QRH_VERSION_PATCH 0
-#define QRH_VERSION_STRING "0.1.0"
+#define QRH_VERSION_STRING "0.2.0"
 
 #include "qrh_types.h"
 #include "qrh_kinematics.h"

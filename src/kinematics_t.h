@@ -3,25 +3,30 @@
  *   v2 = f2 - R12 q1, R22 = |v2|, q2 = v2/R22, R23 = q2.f3, q3 = q1 x q2, R33 = q3.f3.
  * v2 is re-orthogonalized once against q1 (classical Gram-Schmidt twice): analytically a
  * no-op, numerically it keeps Q orthogonal to round-off for nearly parallel columns.
+ * Projections are formed with f1 itself and 1/|f1|^2 (v2 = f2 - (f1.f2/|f1|^2) f1), so
+ * that sqrt and division run in parallel rather than in sequence (latency, issue 7).
  * Returns QRH_ERR_DOMAIN for det F <= 0, including numerically singular F: det F below
  * QRH_SINGULAR_TOL times Hadamard's bound |f1||f2||f3| carries no correct digit. */
 int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   const QS f1[3] = {F[0], F[3], F[6]};
   const QS f2[3] = {F[1], F[4], F[7]};
   const QS f3[3] = {F[2], F[5], F[8]};
-  QS n1 = QSQRT(f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2]);
-  if (!(QRE(n1) > 0)) return QRH_ERR_DOMAIN;
-  const QS i1 = 1.0 / n1;
+  /* Written so that square roots and divisions overlap: with a = |f1|^2, the projections
+   * use 1/a (no wait for sqrt a) and 1/|f1| = |f1| / a (no second division). */
+  const QS a1 = f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2];
+  if (!(QRE(a1) > 0)) return QRH_ERR_DOMAIN;
+  const QS n1 = QSQRT(a1), s1 = 1.0 / a1, i1 = n1 * s1;
+  const QS b12 = f1[0] * f2[0] + f1[1] * f2[1] + f1[2] * f2[2];
+  const QS b13 = f1[0] * f3[0] + f1[1] * f3[1] + f1[2] * f3[2];
+  const QS p12 = b12 * s1;
+  QS v2[3] = {f2[0] - p12 * f1[0], f2[1] - p12 * f1[1], f2[2] - p12 * f1[2]};
+  const QS c = (f1[0] * v2[0] + f1[1] * v2[1] + f1[2] * v2[2]) * s1;
+  for (int k = 0; k < 3; k++) v2[k] -= c * f1[k];
+  const QS r12 = (p12 + c) * n1, r13 = b13 * i1;
   const QS q1[3] = {f1[0] * i1, f1[1] * i1, f1[2] * i1};
-  QS r12 = q1[0] * f2[0] + q1[1] * f2[1] + q1[2] * f2[2];
-  QS r13 = q1[0] * f3[0] + q1[1] * f3[1] + q1[2] * f3[2];
-  QS v2[3] = {f2[0] - r12 * q1[0], f2[1] - r12 * q1[1], f2[2] - r12 * q1[2]};
-  QS c = q1[0] * v2[0] + q1[1] * v2[1] + q1[2] * v2[2];
-  for (int k = 0; k < 3; k++) v2[k] -= c * q1[k];
-  r12 += c;
-  QS n2 = QSQRT(v2[0] * v2[0] + v2[1] * v2[1] + v2[2] * v2[2]);
-  if (!(QRE(n2) > 0)) return QRH_ERR_DOMAIN;
-  const QS i2 = 1.0 / n2;
+  const QS a2 = v2[0] * v2[0] + v2[1] * v2[1] + v2[2] * v2[2];
+  if (!(QRE(a2) > 0)) return QRH_ERR_DOMAIN;
+  const QS n2 = QSQRT(a2), i2 = n2 * (1.0 / a2);
   const QS q2[3] = {v2[0] * i2, v2[1] * i2, v2[2] * i2};
   QS r23 = q2[0] * f3[0] + q2[1] * f3[1] + q2[2] * f3[2];
   const QS q3[3] = {q1[1] * q2[2] - q1[2] * q2[1], q1[2] * q2[0] - q1[0] * q2[2],
@@ -30,7 +35,7 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   if (!(QRE(r33) > 0)) return QRH_ERR_DOMAIN;
   {
     const double j = QRE(n1 * n2 * r33);
-    const double h2 = QRE(n1 * n1) *
+    const double h2 = QRE(a1) *
                       QRE(f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2]) *
                       QRE(f3[0] * f3[0] + f3[1] * f3[1] + f3[2] * f3[2]);
     if (j * j <= QRH_SINGULAR_TOL * QRH_SINGULAR_TOL * h2) return QRH_ERR_DOMAIN;
