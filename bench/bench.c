@@ -1,21 +1,24 @@
 /* bench.c - `qrhyper bench`: nanoseconds per material-point call (issue 7).
  *
  * Over one fixed set of N seeded random F (principal stretches uniform in [0.5, 2],
- * random rotations on both sides), times stress only (want = 0) and stress + DDSDDE
- * (want = QRH_WANT_DDSDDE) for
+ * random rotations on both sides), times stress only and stress + DDSDDE for
  *   (a)  the in-project baseline: classical compressible neo-Hookean in UMAT style
  *        (bench/bench_nh.c, same compiler flags),
- *   (a') the library's own classical neo-hookean through qrh_eval (pipeline overhead),
- *   (b)  qr-neo-hookean through qrh_eval,
- *   (c)  qr-separable through qrh_eval for one case of each family (I.1, I.7, II.9),
+ *   (a') the library's own classical neo-hookean (pipeline overhead),
+ *   (b)  qr-neo-hookean,
+ *   (c)  qr-separable for one case of each family (I.1, I.7, II.9),
  *   (d)  (c) with the LAPACK Householder QR (qrh_material_set_qr_method),
+ * all through qrh_eval_cauchy, the per-point entry the UMAT calls; then, for reference,
+ *   (e)  qr-separable through qrh_eval (the full qrh_point record), qr-separable through
+ *        the generic chain rule (its descriptor copied without the fused separable form),
+ *        and qr-neo-hookean through qrh_eval,
  * interleaved (every repetition times every variant once, in turn): ns is the median over
  * the repetitions; a ratio is the median over repetitions of the variant's time divided
- * by (a)'s time in the same repetition (same process, adjacent passes). Then qrh_eval_many against a loop of
- * single qrh_eval calls (blocks of 1000 points). Before timing it checks that the
- * variants agree with each other (baseline vs library neo-Hookean, QR route vs
- * classical, LAPACK vs Gram-Schmidt) and fails (exit 1) if they do not.
- * This is a benchmark: nothing here asserts a time. */
+ * by (a)'s time in the same repetition (same process, adjacent passes). Then the array
+ * entry qrh_eval_cauchy_many against a loop of single qrh_eval_cauchy calls (blocks of
+ * 1000 points). Before timing it checks that the variants agree with each other (baseline
+ * vs library neo-Hookean, QR route vs classical, LAPACK vs Gram-Schmidt) and fails
+ * (exit 1) if they do not. This is a benchmark: nothing here asserts a time. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -210,12 +213,14 @@ int cli_bench(int argc, char **argv) {
   const int n = (int)dn, reps = (int)dr;
 
   double *F = malloc(sizeof(double) * 9 * (size_t)n);
-  qrh_point *blk = malloc(sizeof(qrh_point) * BENCH_BLOCK);
+  /* one block of array-entry outputs: W, sigma (x 6), DDSDDE (x 36) */
+  double *blk = malloc(sizeof(double) * 43 * BENCH_BLOCK);
   if (!F || !blk) {
     free(F);
     free(blk);
     return cli_fail("bench", "out of memory for %d points", n);
   }
+  double *blk_w = blk, *blk_s = blk + BENCH_BLOCK, *blk_d = blk + 7 * BENCH_BLOCK;
   bench_rng rng = {(uint64_t)ds};
   for (int k = 0; k < n; k++) bench_deformation(&rng, F + 9 * k);
 
@@ -289,29 +294,29 @@ int cli_bench(int argc, char **argv) {
         }
         ts[k][t][r] = x;
       }
-    /* Multi-point entry vs a loop of single calls, qr-separable I.1, blocks of 1000. */
+    /* Array entry vs a loop of single calls, qr-separable I.1, blocks of 1000. */
     for (int t = 0; t < 2; t++) {
-      const unsigned want = t ? QRH_WANT_DDSDDE : 0u;
       const qrh_material *m = &v[first_c].m;
+      double *dd = t ? blk_d : NULL;
       double t0 = bench_now(), acc = 0;
       for (int b = 0; b + BENCH_BLOCK <= n; b += BENCH_BLOCK) {
         int ifail;
-        if (qrh_eval_many(m, BENCH_BLOCK, F + 9 * b, want, blk, &ifail, &e)) {
+        if (qrh_eval_cauchy_many(m, BENCH_BLOCK, F + 9 * b, blk_w, blk_s, dd, &ifail, &e)) {
           free(F);
           free(blk);
-          return cli_fail("bench", "qrh_eval_many: %s", e.msg);
+          return cli_fail("bench", "qrh_eval_cauchy_many: %s", e.msg);
         }
-        acc += blk[0].cauchy[0];
+        acc += blk_s[0];
       }
       double t1 = bench_now();
       for (int b = 0; b + BENCH_BLOCK <= n; b += BENCH_BLOCK) {
         for (int k = 0; k < BENCH_BLOCK; k++)
-          if (qrh_eval(m, F + 9 * (b + k), want, blk + k, &e)) {
+          if (qrh_eval_cauchy(m, F + 9 * (b + k), blk_w + k, blk_s + 6 * k, dd ? dd + 36 * k : NULL, &e)) {
             free(F);
             free(blk);
-            return cli_fail("bench", "qrh_eval: %s", e.msg);
+            return cli_fail("bench", "qrh_eval_cauchy: %s", e.msg);
           }
-        acc += blk[0].cauchy[0];
+        acc += blk_s[0];
       }
       double t2 = bench_now();
       bench_sink = acc;
@@ -339,10 +344,10 @@ int cli_bench(int argc, char **argv) {
   double mm[2], ml[2];
   for (int t = 0; t < 2; t++) mm[t] = bench_median(tm[t], reps), ml[t] = bench_median(tl[t], reps);
   printf("\nmulti-point, qr-separable I.1, blocks of %d (ns/point, Mpoints/s):\n", BENCH_BLOCK);
-  printf("  stress:        qrh_eval_many %.1f ns (%.2f Mp/s), loop of qrh_eval %.1f ns (%.2f Mp/s), "
-         "speed-up %.2f\n", mm[0], 1e3 / mm[0], ml[0], 1e3 / ml[0], ml[0] / mm[0]);
-  printf("  stress+DDSDDE: qrh_eval_many %.1f ns (%.2f Mp/s), loop of qrh_eval %.1f ns (%.2f Mp/s), "
-         "speed-up %.2f\n", mm[1], 1e3 / mm[1], ml[1], 1e3 / ml[1], ml[1] / mm[1]);
+  printf("  stress:        qrh_eval_cauchy_many %.1f ns (%.2f Mp/s), loop of qrh_eval_cauchy %.1f ns "
+         "(%.2f Mp/s), speed-up %.2f\n", mm[0], 1e3 / mm[0], ml[0], 1e3 / ml[0], ml[0] / mm[0]);
+  printf("  stress+DDSDDE: qrh_eval_cauchy_many %.1f ns (%.2f Mp/s), loop of qrh_eval_cauchy %.1f ns "
+         "(%.2f Mp/s), speed-up %.2f\n", mm[1], 1e3 / mm[1], ml[1], 1e3 / ml[1], ml[1] / mm[1]);
   /* Machine-readable summary: the slowest of the three (c) cases, ratio to (a). */
   double rt = 0, rs = 0;
   for (int k = first_c; k <= last_c; k++) {
