@@ -28,6 +28,7 @@
 
 #include "qrh_internal.h"
 #include "qrh_cx.h"
+#include "qrh_vexp.h"
 
 #define QRH_CX_FN(f) ((void (*)(void))(f))
 #define QRH_INF HUGE_VAL

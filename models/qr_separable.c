@@ -88,22 +88,24 @@ static int QFN(qrsep_separable)(const QMAT *m, QS J, const QS e[3], const QS g[3
   const QS cs = 2.0 * mu / (alpha * alpha);
   QS w = 0;
   QFN(qrhi_vol)(m->vol, kappa, J, &w, &t->dU, &t->d2U);
+  /* the six exponentials at once: e^{alpha e_i}, e^{beta g_c^2} */
+  const QS x[6] = {alpha * e[0], alpha * e[1], alpha * e[2],
+                   beta * g[0] * g[0], beta * g[1] * g[1], beta * g[2] * g[2]};
+  QS ex[6], em1[6];
+  QVEXP(6, x, ex, em1);
   for (int i = 0; i < 3; i++) {
-    const QS x = alpha * e[i];
-    const QS em1 = QEXPM1_FAST(x);
-    w += cs * em1;
-    t->df[i] = cs * alpha * em1;
-    if (tangent) t->d2f[i] = cs * alpha * alpha * (1.0 + em1);
+    w += cs * em1[i];
+    t->df[i] = cs * alpha * em1[i];
+    if (tangent) t->d2f[i] = cs * alpha * alpha * ex[i];
   }
   for (int c = 0; c < 3; c++) {
-    const QS x = g[c] * g[c], bx = beta * x;
-    const QS em1 = QEXPM1_FAST(bx), ex = 1.0 + em1;
+    const QS bx = x[3 + c], xx = g[c] * g[c];
     if (QRE(beta) > 0)
-      w += 0.5 * mus / beta * em1;
+      w += 0.5 * mus / beta * em1[3 + c];
     else /* beta = 0: the exact series, as in qrsep_energy */
-      w += 0.5 * mus * x * (1.0 + bx / 2.0 + bx * bx / 6.0);
-    t->dh[c] = mus * g[c] * ex;
-    if (tangent) t->d2h[c] = mus * (1.0 + 2.0 * bx) * ex;
+      w += 0.5 * mus * xx * (1.0 + bx / 2.0 + bx * bx / 6.0);
+    t->dh[c] = mus * g[c] * ex[3 + c];
+    if (tangent) t->d2h[c] = mus * (1.0 + 2.0 * bx) * ex[3 + c];
   }
   t->W = w;
   return QRH_OK;

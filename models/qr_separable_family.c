@@ -187,41 +187,50 @@ static int QFN(qrsf_separable)(const QMAT *m, QS J, const QS e[3], const QS g[3]
   const QS *p = m->p;
   QS w = 0;
   QFN(qrhi_vol)(m->vol, p[m->nparam - 1], J, &w, &t->dU, &t->d2U);
+  const int s0 = qrhi_qrsep_shear0(cf), ns = qrhi_qrsep_nshear(cf);
+  const int nt = cf->nterm, sexp = cf->shear != QRHI_SHEAR_POLY;
+  /* every exponential at once: e^{alpha_k e_i} (3 nt), then e^{beta_c g_c^2} (3) */
+  QS x[12], ex[12], em1[12];
+  int nx = 0;
+  for (int k = 0; k < nt; k++)
+    for (int i = 0; i < 3; i++) x[nx++] = p[2 * k + 1] * e[i];
+  if (sexp)
+    for (int c = 0; c < 3; c++) x[nx++] = p[s0 + (cf->per_comp ? c * ns : 0) + 1] * g[c] * g[c];
+  QVEXP(nx, x, ex, em1);
   for (int i = 0; i < 3; i++) {
     QS df = 0, d2f = 0;
-    if (cf->nterm == 0) {
+    if (nt == 0) {
       w += p[0] * e[i] * e[i];
       df = 2.0 * p[0] * e[i];
       d2f = 2.0 * p[0];
     } else {
-      for (int k = 0; k < cf->nterm; k++) {
-        const QS mu = p[2 * k], al = p[2 * k + 1], x = al * e[i];
-        const QS cs = 2.0 * mu / (al * al), em1 = QEXPM1_FAST(x);
-        w += cs * em1;
-        df += cs * al * em1;
-        d2f += cs * al * al * (1.0 + em1);
+      for (int k = 0; k < nt; k++) {
+        const QS mu = p[2 * k], al = p[2 * k + 1], cs = 2.0 * mu / (al * al);
+        w += cs * em1[3 * k + i];
+        df += cs * al * em1[3 * k + i];
+        d2f += cs * al * al * ex[3 * k + i];
       }
     }
     t->df[i] = df;
     if (tangent) t->d2f[i] = d2f;
   }
-  const int s0 = qrhi_qrsep_shear0(cf), ns = qrhi_qrsep_nshear(cf);
   for (int c = 0; c < 3; c++) {
     const QS *q = p + s0 + (cf->per_comp ? c * ns : 0);
-    const QS y = g[c], x = y * y;
+    const QS y = g[c], xx = y * y;
     QS hc, h2;
-    if (cf->shear == QRHI_SHEAR_POLY) {
-      w += x * (q[0] + x * (q[1] + x * q[2]));
-      hc = y * (2.0 * q[0] + x * (4.0 * q[1] + 6.0 * x * q[2]));
-      h2 = 2.0 * q[0] + x * (12.0 * q[1] + 30.0 * x * q[2]);
+    if (!sexp) {
+      w += xx * (q[0] + xx * (q[1] + xx * q[2]));
+      hc = y * (2.0 * q[0] + xx * (4.0 * q[1] + 6.0 * xx * q[2]));
+      h2 = 2.0 * q[0] + xx * (12.0 * q[1] + 30.0 * xx * q[2]);
     } else {
-      const QS mus = q[0], beta = q[1], bx = beta * x, em1 = QEXPM1_FAST(bx), ex = 1.0 + em1;
+      const QS mus = q[0], beta = q[1], bx = x[3 * nt + c];
+      const QS ec = ex[3 * nt + c], mc = em1[3 * nt + c];
       if (QRE(beta) > 0)
-        w += 0.5 * mus / beta * em1;
+        w += 0.5 * mus / beta * mc;
       else /* beta = 0: the exact series, as in qrsf_energy */
-        w += 0.5 * mus * x * (1.0 + bx / 2.0 + bx * bx / 6.0);
-      hc = mus * y * ex;
-      h2 = mus * (1.0 + 2.0 * bx) * ex;
+        w += 0.5 * mus * xx * (1.0 + bx / 2.0 + bx * bx / 6.0);
+      hc = mus * y * ec;
+      h2 = mus * (1.0 + 2.0 * bx) * ec;
     }
     t->dh[c] = hc;
     if (tangent) t->d2h[c] = h2;

@@ -39,12 +39,13 @@ int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double 
     st = qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_cauchy: NULL F or sigma");
   double Q[9], Qg[9], r[6], w = 0, th[6], ch[36];
   if (st == QRH_OK) st = eval_frame(m, F, Q, Qg, r, err);
+  /* 1/J now: the division overlaps the model evaluation instead of following it */
+  const double iJ = st == QRH_OK ? 1.0 / (r[0] * r[1] * r[2]) : 0.0;
   if (st == QRH_OK && qrhi_eval_qframe(m, r, &w, NULL, th, ddsdde ? ch : NULL) != QRH_OK)
     st = qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
                        m->type->name, r[0] * r[1] * r[2]);
   if (st == QRH_OK) {
     /* sigma = Qg tau^ Qg^T / J; DDSDDE = M(Qg) ctau M(Qg)^T / J (qrh_eval.h step 4) */
-    const double iJ = 1.0 / (r[0] * r[1] * r[2]);
     double t[6];
     sym_rotate(Qg, th, t);
     double z = w * 0.0;

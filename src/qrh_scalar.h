@@ -5,6 +5,7 @@
  * double _Complex (names suffixed _cx). Inside a template use only these macros for
  * arithmetic that must stay analytic: QABS is the sign-based absolute value (|x| of the
  * real part times x's sign), never cabs; comparisons go through QRE.
+ * QVEXP(n, x, e, em1): e^x and e^x - 1 of n arguments at once (src/qrh_vexp.h).
  * QMAT is the material type: qrh_material (double parameters) or qrhi_material_cx
  * (complex parameters: complex step with respect to model parameters, used by fitting).
  */
@@ -23,6 +24,7 @@
 #undef QMAT
 #undef QSEPT
 #undef QEXPM1_FAST
+#undef QVEXP
 #ifdef QRH_CX
 #include <complex.h>
 #undef I /* complex.h's I would shadow our index names; use _Complex_I */
@@ -39,6 +41,7 @@
 #define QPOINT qrhi_point_cx
 #define QMAT qrhi_material_cx
 #define QSEPT qrhi_sep_terms_cx
+#define QVEXP qrhi_vexp_cx
 #else
 #include <math.h>
 #define QS double
@@ -54,6 +57,7 @@
 #define QPOINT qrh_point
 #define QMAT qrh_material
 #define QSEPT qrh_sep_terms
+#define QVEXP qrhi_vexp
 #endif
 #define QABS(x) (QRE(x) < 0 ? -(x) : (x))
 /* e^x - 1 (x a plain variable): expm1 where it matters, |x| < 1/2 (relative accuracy

@@ -27,8 +27,8 @@ static int QFN(sep_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[
   const qrh_case_shape sh = m->shape;
   const int p = sh.right[0] ? 0 : 1, q = sh.right[2] ? 1 : 2, t = sh.right[1] ? 0 : 2;
   const int b = sh.b12_23;
-  const QS J = r[0] * r[1] * r[2];
-  const QS ir[3] = {1.0 / r[0], 1.0 / r[1], 1.0 / r[2]};
+  const QS r12 = r[0] * r[1], J = r12 * r[2], iJ = 1.0 / J; /* one division for all 1/R_ii */
+  const QS ir[3] = {r[1] * r[2] * iJ, r[0] * r[2] * iJ, r12 * iJ};
   QS e[3];
   e[0] = QLOG(r[0] * r[0] * (ir[1] * ir[2])) * (1.0 / 3.0);
   e[1] = QLOG(r[1] * r[1] * (ir[0] * ir[2])) * (1.0 / 3.0);

@@ -1,0 +1,107 @@
+/* test_core_vexp.c - the two-lane exponential kernel src/qrh_vexp.h (e^x and e^x - 1 for
+ * the QR-separable energies) against long-double references expl / expm1l.
+ *
+ * Error in ulps of the double nearest the reference, over 10^6 arguments in each of:
+ * the whole range [-708, 709], the energies' range [-40, 40], [-1, 1], and |x| < 1e-8;
+ * plus the reduction boundaries x = (k + 1/2) ln2 +- a few ulps. Bounds: e^x 1.25 ulp,
+ * e^x - 1 2.5 ulp (measured 1.0 and 2.1; libm itself is within about 0.5-1 ulp). Special arguments: 0, tiny,
+ * NaN, +-inf, overflow (inf), underflow (0 and -1), and odd counts in qrhi_vexp. */
+#include <math.h>
+#include <string.h>
+
+#include "qrh_test.h"
+#include "qrh_vexp.h"
+
+/* |got - ref| in units of the spacing of doubles at ref */
+static double ulps(double got, long double ref) {
+  const double r = (double)ref;
+  if (r == 0) return got == 0 ? 0 : INFINITY;
+  const double u = nextafter(fabs(r), INFINITY) - fabs(r);
+  return (double)(fabsl((long double)got - ref) / u);
+}
+
+static void sweep(qrh_rng *rng, double lo, double hi, int n, double *we, double *wm) {
+  for (int k = 0; k < n; k += 2) {
+    double x[2] = {qrh_rng_uniform(rng, lo, hi), qrh_rng_uniform(rng, lo, hi)}, e[2], m[2];
+    qrhi_vexp2(x, e, m);
+    for (int j = 0; j < 2; j++) {
+      *we = fmax(*we, ulps(e[j], expl((long double)x[j])));
+      *wm = fmax(*wm, ulps(m[j], expm1l((long double)x[j])));
+    }
+  }
+}
+
+static void test_vexp_accuracy(void **state) {
+  (void)state;
+  qrh_rng rng = {2026};
+  static const struct { double lo, hi; const char *name; } ranges[] = {
+      {-708, 709, "full"}, {-40, 40, "energy"}, {-1, 1, "unit"}, {-1e-8, 1e-8, "tiny"}};
+  double we_all = 0, wm_all = 0;
+  for (int r = 0; r < 4; r++) {
+    double we = 0, wm = 0;
+    sweep(&rng, ranges[r].lo, ranges[r].hi, 1000000, &we, &wm);
+    qrh_reportf(we, "vexp.exp_ulps.%s", ranges[r].name);
+    qrh_reportf(wm, "vexp.expm1_ulps.%s", ranges[r].name);
+    we_all = fmax(we_all, we), wm_all = fmax(wm_all, wm);
+  }
+  /* around the reduction boundaries, where n changes */
+  double we = 0, wm = 0;
+  for (int k = -60; k <= 60; k++) {
+    double x0 = (k + 0.5) * 0.6931471805599453;
+    for (int d = -4; d <= 4; d++) {
+      double x[2] = {x0, -x0}, e[2], m[2];
+      for (int s = 0; s < d; s++) x[0] = nextafter(x[0], INFINITY), x[1] = nextafter(x[1], INFINITY);
+      for (int s = 0; s > d; s--) x[0] = nextafter(x[0], -INFINITY), x[1] = nextafter(x[1], -INFINITY);
+      qrhi_vexp2(x, e, m);
+      for (int j = 0; j < 2; j++) {
+        we = fmax(we, ulps(e[j], expl((long double)x[j])));
+        wm = fmax(wm, ulps(m[j], expm1l((long double)x[j])));
+      }
+    }
+  }
+  qrh_report("vexp.exp_ulps.boundaries", we);
+  qrh_report("vexp.expm1_ulps.boundaries", wm);
+  we_all = fmax(we_all, we), wm_all = fmax(wm_all, wm);
+  qrh_report_max("vexp.exp_ulps", we_all, 1.25);
+  qrh_report_max("vexp.expm1_ulps", wm_all, 2.5);
+}
+
+static void test_vexp_special(void **state) {
+  (void)state;
+  double e[2], m[2];
+  const double a[2] = {0.0, 1e-300};
+  qrhi_vexp2(a, e, m);
+  assert_true(e[0] == 1.0 && m[0] == 0.0);
+  assert_true(e[1] == 1.0 && m[1] == 1e-300);
+  const double b[2] = {NAN, 1.0};
+  qrhi_vexp2(b, e, m);
+  assert_true(isnan(e[0]) && isnan(m[0]));
+  qrh_assert_close(e[1], exp(1.0), 2 * DBL_EPSILON, 0, "e^1 next to a NaN lane");
+  const double c[2] = {710.0, -746.0};
+  qrhi_vexp2(c, e, m);
+  assert_true(isinf(e[0]) && e[0] > 0 && isinf(m[0]));
+  assert_true(e[1] == 0.0 && m[1] == -1.0);
+  const double d[2] = {INFINITY, -INFINITY};
+  qrhi_vexp2(d, e, m);
+  assert_true(isinf(e[0]) && e[1] == 0.0 && m[1] == -1.0);
+  const double f[2] = {709.0, -708.0}; /* the last arguments on the fast path */
+  qrhi_vexp2(f, e, m);
+  qrh_assert_close(e[0], exp(709.0), 2 * DBL_EPSILON, 0, "e^709");
+  qrh_assert_close(e[1], exp(-708.0), 2 * DBL_EPSILON, 0, "e^-708");
+  /* odd counts: the last argument alone */
+  const double x[5] = {-3.0, 0.25, 2.0, -0.125, 7.5};
+  double ee[5], mm[5];
+  qrhi_vexp(5, x, ee, mm);
+  for (int k = 0; k < 5; k++) {
+    qrh_assert_close(ee[k], exp(x[k]), 2 * DBL_EPSILON, 0, "e^x[%d]", k);
+    qrh_assert_close(mm[k], expm1(x[k]), 3 * DBL_EPSILON, 0, "e^x[%d] - 1", k);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_vexp_accuracy),
+      cmocka_unit_test(test_vexp_special),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
