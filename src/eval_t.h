@@ -25,7 +25,7 @@ void QFN(qrhi_mat3_transpose)(const QS a[9], QS t[9]) {
 
 /* M(A): (A X A^T)_voigt = M(A) X_voigt for symmetric X (tensor components). */
 void QFN(qrhi_sym_push)(const QS A[9], QS M[36]) {
-  for (int I = 0; I < 6; I++) {
+  QRH_UNROLL(6) for (int I = 0; I < 6; I++) {
     const int i = QFN(vi)[I], j = QFN(vj)[I];
     QRH_UNROLL(3) for (int K = 0; K < 3; K++) M[6 * I + K] = A[3 * i + K] * A[3 * j + K];
     /* shear columns K = 3, 4, 5: (k, l) = (0, 1), (0, 2), (1, 2) */
@@ -156,15 +156,26 @@ static void QFN(ctau_from_hessian)(const QS r[6], const QS Hr[36], const QS tau[
   QS TH[36];
   QRH_UNROLL(6) for (int c = 0; c < 6; c++) QFN(tau_map)(r, Hr + c, 6, TH + c); /* T Hr */
   QRH_UNROLL(6) for (int m = 0; m < 6; m++) QFN(tau_map)(r, TH + 6 * m, 1, ctau + 6 * m);
+  /* + S(tau^), symmetric, its 18 nonzero entries (rows/columns 11 22 33 12 13 23):
+   *   t11 0   0   0              0              0
+   *   0   t22 0   t12            0              0
+   *   0   0   t33 0              t13            t23
+   *   0   t12 0   (t11-t22)/2    -t23/2         t13/2
+   *   0   0   t13 -t23/2         (t11-t33)/2    t12/2
+   *   0   0   t23 t13/2          t12/2          (t22-t33)/2 */
   const QS t11 = tau[0], t22 = tau[1], t33 = tau[2], t12 = tau[3], t13 = tau[4], t23 = tau[5];
-  const QS S[36] = {
-      t11, 0,   0,   0,                 0,                 0,
-      0,   t22, 0,   t12,               0,                 0,
-      0,   0,   t33, 0,                 t13,               t23,
-      0,   t12, 0,   0.5 * (t11 - t22), -0.5 * t23,        0.5 * t13,
-      0,   0,   t13, -0.5 * t23,        0.5 * (t11 - t33), 0.5 * t12,
-      0,   0,   t23, 0.5 * t13,         0.5 * t12,         0.5 * (t22 - t33)};
-  QRH_UNROLL(36) for (int k = 0; k < 36; k++) ctau[k] += S[k];
+  ctau[0] += t11;
+  ctau[7] += t22;
+  ctau[14] += t33;
+  ctau[9] += t12, ctau[19] += t12;
+  ctau[16] += t13, ctau[26] += t13;
+  ctau[17] += t23, ctau[32] += t23;
+  ctau[21] += 0.5 * (t11 - t22);
+  ctau[28] += 0.5 * (t11 - t33);
+  ctau[35] += 0.5 * (t22 - t33);
+  ctau[22] -= 0.5 * t23, ctau[27] -= 0.5 * t23;
+  ctau[23] += 0.5 * t13, ctau[33] += 0.5 * t13;
+  ctau[29] += 0.5 * t12, ctau[34] += 0.5 * t12;
 }
 
 #include "separable_t.h"
