@@ -1,7 +1,6 @@
 /* kinematics_t.h - closed-form Gram-Schmidt QR of F (template; THEORY.md section 1).
  *   R11 = |f1|, q1 = f1/R11, R12 = q1.f2, R13 = q1.f3,
- *   v2 = f2 - R12 q1, R22 = |v2|, q2 = v2/R22, R23 = q2.f3, q3 = q1 x q2, R33 = q3.f3
- * (q3 and R33 through f1 x v2, see below).
+ *   v2 = f2 - R12 q1, R22 = |v2|, q2 = v2/R22, R23 = q2.f3, q3 = q1 x q2, R33 = q3.f3.
  * v2 is re-orthogonalized once against q1 (classical Gram-Schmidt twice): analytically a
  * no-op, numerically it keeps Q orthogonal to round-off for nearly parallel columns.
  * Projections are formed with f1 itself and 1/|f1|^2 (v2 = f2 - (f1.f2/|f1|^2) f1), so
@@ -27,16 +26,12 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   const QS q1[3] = {f1[0] * i1, f1[1] * i1, f1[2] * i1};
   const QS a2 = v2[0] * v2[0] + v2[1] * v2[1] + v2[2] * v2[2];
   if (!(QRE(a2) > 0)) return QRH_ERR_DOMAIN;
-  /* w = f1 x v2 = |f1| |v2| q3 and the dot products with f3 are formed before the square
-   * root of a2 is known: R23 = (v2.f3)/|v2|, R33 = (w.f3)/(|f1||v2|) */
-  const QS w[3] = {f1[1] * v2[2] - f1[2] * v2[1], f1[2] * v2[0] - f1[0] * v2[2],
-                   f1[0] * v2[1] - f1[1] * v2[0]};
-  const QS d23 = v2[0] * f3[0] + v2[1] * f3[1] + v2[2] * f3[2];
-  const QS d33 = w[0] * f3[0] + w[1] * f3[1] + w[2] * f3[2];
-  const QS n2 = QSQRT(a2), i2 = n2 * (1.0 / a2), i12 = i1 * i2;
+  const QS n2 = QSQRT(a2), i2 = n2 * (1.0 / a2);
   const QS q2[3] = {v2[0] * i2, v2[1] * i2, v2[2] * i2};
-  const QS q3[3] = {w[0] * i12, w[1] * i12, w[2] * i12};
-  const QS r23 = d23 * i2, r33 = d33 * i12;
+  QS r23 = q2[0] * f3[0] + q2[1] * f3[1] + q2[2] * f3[2];
+  const QS q3[3] = {q1[1] * q2[2] - q1[2] * q2[1], q1[2] * q2[0] - q1[0] * q2[2],
+                    q1[0] * q2[1] - q1[1] * q2[0]};
+  QS r33 = q3[0] * f3[0] + q3[1] * f3[1] + q3[2] * f3[2];
   if (!(QRE(r33) > 0)) return QRH_ERR_DOMAIN;
   {
     const double j = QRE(n1 * n2 * r33);
