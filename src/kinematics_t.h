@@ -23,11 +23,13 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   const QS c = (f1[0] * v2[0] + f1[1] * v2[1] + f1[2] * v2[2]) * s1;
   for (int k = 0; k < 3; k++) v2[k] -= c * f1[k];
   const QS r12 = (p12 + c) * n1, r13 = b13 * i1;
-  const QS q1[3] = {f1[0] * i1, f1[1] * i1, f1[2] * i1};
+  /* q1, q2 by division, not by the reciprocals: exact unit vectors for axis-aligned
+   * columns, so that a tri-axial F gives R = diag(F) and gamma = 0 exactly */
+  const QS q1[3] = {f1[0] / n1, f1[1] / n1, f1[2] / n1};
   const QS a2 = v2[0] * v2[0] + v2[1] * v2[1] + v2[2] * v2[2];
   if (!(QRE(a2) > 0)) return QRH_ERR_DOMAIN;
-  const QS n2 = QSQRT(a2), i2 = n2 * (1.0 / a2);
-  const QS q2[3] = {v2[0] * i2, v2[1] * i2, v2[2] * i2};
+  const QS n2 = QSQRT(a2);
+  const QS q2[3] = {v2[0] / n2, v2[1] / n2, v2[2] / n2};
   QS r23 = q2[0] * f3[0] + q2[1] * f3[1] + q2[2] * f3[2];
   const QS q3[3] = {q1[1] * q2[2] - q1[2] * q2[1], q1[2] * q2[0] - q1[0] * q2[2],
                     q1[0] * q2[1] - q1[1] * q2[0]};

@@ -113,6 +113,22 @@ static void test_qr_simple_shear_examples(void **state) {
 }
 
 /* R = chol(C) with C = F^T F equals the R of F = QR (the total-Lagrangian route). */
+/* Tri-axial F = diag(a): Q = I and R = diag(a) bit for bit (so the drivers' tri-axial
+ * closed forms and the laterally symmetric uniaxial fits see exactly equal R22 = R33). */
+static void test_qr_triaxial_exact(void **state) {
+  (void)state;
+  qrh_rng rng = {31};
+  for (int n = 0; n < 10000; n++) {
+    const double a[3] = {qrh_rng_uniform(&rng, 1e-3, 1e3), qrh_rng_uniform(&rng, 1e-3, 1e3),
+                         qrh_rng_uniform(&rng, 1e-3, 1e3)};
+    const double F[9] = {a[0], 0, 0, 0, a[1], 0, 0, 0, a[2]};
+    double Q[9], r[6];
+    assert_int_equal(qrh_qr(F, QRH_QR_GRAM_SCHMIDT, Q, r, NULL), QRH_OK);
+    for (int k = 0; k < 9; k++) assert_true(Q[k] == (k % 4 == 0 ? 1.0 : 0.0));
+    for (int k = 0; k < 3; k++) assert_true(r[k] == a[k] && r[3 + k] == 0.0);
+  }
+}
+
 static void test_cholesky_matches_qr(void **state) {
   (void)state;
   qrh_rng rng = {99};
@@ -172,6 +188,7 @@ int main(void) {
       cmocka_unit_test(test_qr_vs_lapack_random),
       cmocka_unit_test(test_qr_vs_lapack_ill_conditioned),
       cmocka_unit_test(test_qr_simple_shear_examples),
+      cmocka_unit_test(test_qr_triaxial_exact),
       cmocka_unit_test(test_cholesky_matches_qr),
       cmocka_unit_test(test_distortion),
       cmocka_unit_test(test_qr_errors),
