@@ -1,8 +1,8 @@
 /* test_extreme.c - extreme but valid input (issue 7): principal stretches 1e-3 and 1e3,
  * J near 0, huge shears, for every registry model, several cases, every volumetric
- * function and both QR methods. Contract (qrh_eval.h): either QRH_OK with every returned
- * quantity finite (J, lambda, gamma, energy, Q, R, tau, cauchy, pk2 and each requested
- * tangent), or an error status (DOMAIN / NONFINITE) with a non-empty message and the
+ * function and both QR methods, through qrh_eval, qrh_eval_cauchy and qrh_eval_C.
+ * Contract (qrh_eval.h): either QRH_OK with every returned quantity finite (J, lambda,
+ * gamma, energy, Q, R, tau, cauchy, pk2 and each requested tangent), or an error status (DOMAIN / NONFINITE) with a non-empty message and the
  * output record fully zero. NaN or Inf returned as success fails the test. The counts of
  * successes and clear errors are reported. qrh_eval_C is swept the same way with C = F^T F. */
 #include <math.h>
@@ -158,6 +158,26 @@ static void sweep_material(qrh_material *m) {
       memset(&e, 0, sizeof e);
       int st = qrh_eval(m, Fset[k], wants[w], &pt, &e);
       check_point(m, "qrh_eval F", Fset[k], 9, st, &pt, &e, wants[w]);
+    }
+  /* the lean entry (the UMAT path) on the same set, stress only and with DDSDDE */
+  for (int k = 0; k < nF; k++)
+    for (int w = 0; w < 2; w++) {
+      double W = 1, sg[6], dd[36];
+      qrh_error e;
+      memset(&e, 0, sizeof e);
+      int st = qrh_eval_cauchy(m, Fset[k], &W, sg, w ? dd : NULL, &e);
+      if (st == QRH_OK) {
+        if (!(isfinite(W) && all_finite(sg, 6) && (!w || all_finite(dd, 36))))
+          violation("%s qrh_eval_cauchy: non-finite result returned as success (point %d)",
+                    m->type->name, k);
+        n_ok++;
+      } else {
+        if (!(st == QRH_ERR_DOMAIN || st == QRH_ERR_NONFINITE) || e.msg[0] == '\0')
+          violation("%s qrh_eval_cauchy: status %d '%s'", m->type->name, st, e.msg);
+        for (int i = 0; i < 6; i++)
+          if (sg[i] != 0.0 || W != 0.0) violation("%s qrh_eval_cauchy: output not zeroed", m->type->name);
+        n_err++;
+      }
     }
   /* C = F^T F route (total-Lagrangian) on the same set */
   for (int k = 0; k < nF; k++) {
