@@ -3,8 +3,9 @@
  * function and both QR methods, through qrh_eval, qrh_eval_cauchy and qrh_eval_C.
  * Contract (qrh_eval.h): either QRH_OK with every returned quantity finite (J, lambda,
  * gamma, energy, Q, R, tau, cauchy, pk2 and each requested tangent), or an error status
- * (DOMAIN / NONFINITE) with a non-empty message and the output record fully zero. NaN or Inf returned as success fails the test. The counts of
- * successes and clear errors are reported. qrh_eval_C is swept the same way with C = F^T F. */
+ * (DOMAIN / NONFINITE) with a non-empty message and the output fully zero. NaN or Inf
+ * returned as success fails the test. The counts of successes and clear errors are
+ * reported. qrh_eval_C is swept the same way with C = F^T F. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
