@@ -87,6 +87,14 @@ typedef struct qrh_sep_terms {
 typedef int (*qrh_separable_fn)(const qrh_material *m, double J, const double e[3],
                                 const double g[3], int tangent, qrh_sep_terms *t);
 
+/* Optional direct form of a QR-kind energy that does not depend on the decomposition case
+ * (e.g. qr-neo-hookean: sum_ij Rbar_ij^2 = J^{-2/3} |R|^2): W, its gradient G = dW/dr and
+ * Hessian Hr = d2W/dr2 (row major 6x6; NULL: not wanted) in r = (R11, R22, R33, R12,
+ * R13, R23). The library then skips the parameter map. Must agree with energy() in every
+ * case; tests check both routes. */
+typedef int (*qrh_energy_r_fn)(const qrh_material *m, const double r[6], double *W,
+                               double G[6], double Hr[36]);
+
 struct qrh_model_type {
   const char *name;          /* stable id: lower case, hyphenated ("qr-separable") */
   int id;                    /* stable integer id used in UMAT PROPS(1) */
@@ -109,6 +117,10 @@ struct qrh_model_type {
    * instance (type-erased like energy_cx). */
   qrh_separable_fn separable;
   void (*separable_cx)(void);
+  /* Optional direct form W(R) (QR kind, case-independent energies; may be NULL) and its
+   * complex instance. */
+  qrh_energy_r_fn energy_r;
+  void (*energy_r_cx)(void);
 };
 
 /* The registry: a NULL-terminated array of descriptors, in documentation order. */

@@ -6,7 +6,10 @@
  *   Rbar13 = g13 l_s + b Rbar12 Rbar23 / l2
  * (p, q, s, b as in src/cases_t.h). Equals the classical neo-Hookean for every F and every
  * case; the tests use it to cross-check the whole QR route. Derivatives hand-coded
- * (qr-mooney-rivlin uses the same inverse map through jets, models/qr_rbar_t.h). */
+ * (qr-mooney-rivlin uses the same inverse map through jets, models/qr_rbar_t.h).
+ * The per-point path uses the direct form qrnh_energy_r (W as a function of R, no case
+ * map: the energy does not depend on the case); tests/test_core_stress.c checks it against
+ * this generic form in all 36 cases. */
 #ifndef QRH_TEMPLATE_PASS
 #include "model_impl.h"
 #define QRH_TEMPLATE_PASS
@@ -36,6 +39,8 @@ const qrh_model_type qrh_model_qr_neo_hookean = {
     .uses_vol = 1,
     .energy = qrnh_energy,
     .energy_cx = QRH_CX_FN(qrnh_energy_cx),
+    .energy_r = qrnh_energy_r,
+    .energy_r_cx = QRH_CX_FN(qrnh_energy_r_cx),
 };
 #else
 
@@ -114,6 +119,43 @@ static int QFN(qrnh_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[4
     H[16] += 2.0 * w * a * c / (l2 * l2);
   }
   H[0] += d2U;
+  return QRH_OK;
+}
+
+/* The same energy without the parameter map (case-independent): with c = J^{-2/3} and
+ * S = |R|^2 = sum of the six r_a^2, sum_ij Rbar_ij^2 = c S, so
+ *   W = mu/2 (c S - 3) + U(J),   J = R11 R22 R33,
+ *   dc/dr_a = -2/3 c / r_a,  d2c/dr_a dr_b = 4/9 c / (r_a r_b) + 2/3 c d_ab / r_a^2
+ *   (a, b diagonal entries; zero otherwise), dJ/dr_a = J / r_a, d2J = J / (r_a r_b), a != b. */
+static int QFN(qrnh_energy_r)(const QMAT *m, const QS r[6], QS *W, QS G[6], QS Hr[36]) {
+  const QS mu = m->p[0], kappa = m->p[1];
+  const QS J = r[0] * r[1] * r[2], iJ = 1.0 / J;
+  const QS ir[3] = {r[1] * r[2] * iJ, r[0] * r[2] * iJ, r[0] * r[1] * iJ};
+  const QS c = 1.0 / (QCBRT(J) * QCBRT(J));
+  QS S = 0;
+  for (int a = 0; a < 6; a++) S += r[a] * r[a];
+  QS U, dU, d2U;
+  QFN(qrhi_vol)(m->vol, kappa, J, &U, &dU, &d2U);
+  *W = 0.5 * mu * (c * S - 3.0) + U;
+  /* dW/dr_a = mu/2 (c_a S + 2 c r_a) + U' J_a */
+  const QS h = 0.5 * mu;
+  QS ca[3];
+  for (int a = 0; a < 3; a++) ca[a] = (-2.0 / 3.0) * c * ir[a];
+  for (int a = 0; a < 6; a++) G[a] = mu * c * r[a];
+  for (int a = 0; a < 3; a++) G[a] += h * ca[a] * S + dU * J * ir[a];
+  if (!Hr) return QRH_OK;
+  /* d2W = mu/2 (c_ab S + 2 c_a r_b + 2 c_b r_a + 2 c d_ab) + U'' J_a J_b + U' J_ab */
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) {
+      QS x = a == b ? mu * c : 0.0;
+      if (a < 3) x += mu * ca[a] * r[b];
+      if (b < 3) x += mu * ca[b] * r[a];
+      if (a < 3 && b < 3) {
+        const QS cab = (4.0 / 9.0) * c * ir[a] * ir[b] + (a == b ? (2.0 / 3.0) * c * ir[a] * ir[a] : 0.0);
+        x += h * cab * S + d2U * J * J * ir[a] * ir[b] + (a != b ? dU * J * ir[a] * ir[b] : 0.0);
+      }
+      Hr[6 * a + b] = x;
+    }
   return QRH_OK;
 }
 

@@ -288,14 +288,25 @@ int QFN(qrhi_eval_qframe_generic)(const QMAT *m, const QS r[6], QS *W, QS v[7], 
 }
 
 /* Model at F = R in the Q frame (v may be NULL): the fused route for separable energies
- * (separable_t.h), else the generic one. */
+ * (separable_t.h), the direct form W(R) when the model has one, else the generic route. */
 int QFN(qrhi_eval_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
                           QS ctau[36]) {
 #ifdef QRH_CX
   if (m->type->separable_cx) return QFN(sep_qframe)(m, r, W, v, tau, ctau);
+  const qrh_energy_r_cx_fn er = (qrh_energy_r_cx_fn)m->type->energy_r_cx;
 #else
   if (m->type->separable) return QFN(sep_qframe)(m, r, W, v, tau, ctau);
+  const qrh_energy_r_fn er = m->type->energy_r;
 #endif
+  if (er) { /* the direct form W(R): tau^ = T G, ctau = T Hr T^T + S(tau^) */
+    if (v) QFN(qrhi_case_params)(m->shape, r, v, NULL, NULL);
+    QS G[6], Hr[36];
+    const int st = er(m, r, W, G, ctau ? Hr : NULL);
+    if (st != QRH_OK) return st;
+    QFN(tau_map)(r, G, 1, tau);
+    if (ctau) QFN(ctau_from_hessian)(r, Hr, tau, ctau);
+    return QRH_OK;
+  }
   QS vl[7];
   return QFN(qrhi_eval_qframe_generic)(m, r, W, v ? v : vl, tau, ctau);
 }

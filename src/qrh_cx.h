@@ -49,6 +49,9 @@ typedef struct qrhi_sep_terms_cx {
 typedef int (*qrh_separable_cx_fn)(const qrhi_material_cx *m, qrh_cx J, const qrh_cx e[3],
                                    const qrh_cx g[3], int tangent, qrhi_sep_terms_cx *t);
 
+typedef int (*qrh_energy_r_cx_fn)(const qrhi_material_cx *m, const qrh_cx r[6], qrh_cx *W,
+                                  qrh_cx G[6], qrh_cx Hr[36]);
+
 int qrhi_qr_gs_cx(const qrh_cx F[9], qrh_cx Q[9], qrh_cx r[6]);
 void qrhi_case_params_cx(qrh_case_shape s, const qrh_cx r[6], qrh_cx v[7], qrh_cx dv[42],
                          qrh_cx d2v[252]);

@@ -414,8 +414,8 @@ static void test_errors(void **state) {
   assert_string_equal(qrh_status_string(QRH_ERR_DOMAIN), "domain error");
 }
 
-/* The fused separable route (src/separable_t.h) against the generic chain rule, in the Q
- * frame, for every model that has one: all 36 cases, all three U(J), random R from
+/* The fused separable route (src/separable_t.h) and the direct form W(R) against the
+ * generic chain rule, in the Q frame, for every model that has one: all 36 cases, all three U(J), random R from
  * stretches in [0.5, 2] and from F near I. Bound: 1e-12 relative to the largest entry
  * (two independent codings; the stretch exponent amplifies round-off in ln l). */
 static double qrh_max_abs_diff(const double *a, const double *b, int n) {
@@ -431,8 +431,8 @@ static void test_fused_vs_generic(void **state) {
   int nmod = 0;
   for (int mi = 0; qrh_models[mi]; mi++) {
     const qrh_model_type *t = qrh_models[mi];
-    if (!t->separable) continue;
-    assert_non_null(t->separable_cx);
+    if (!t->separable && !t->energy_r) continue;
+    assert_non_null(t->separable ? t->separable_cx : t->energy_r_cx);
     nmod++;
     for (int ic = 0; ic < QRH_NCASES; ic++)
       for (int vol = 0; vol < QRH_NVOL; vol++) {
@@ -465,7 +465,7 @@ static void test_fused_vs_generic(void **state) {
         }
       }
   }
-  assert_int_equal(nmod, 8); /* the qr-separable family */
+  assert_int_equal(nmod, 9); /* the qr-separable family and qr-neo-hookean (direct W(R)) */
   qrh_report_max("fused_vs_generic.tau", ws, 1e-12);
   qrh_report_max("fused_vs_generic.tau_near_I_in_eps_modulus", wn, 4);
   qrh_report_max("fused_vs_generic.ctau", wt, 1e-12);
