@@ -4,13 +4,28 @@
  * Error in ulps of the double nearest the reference, over 10^6 arguments in each of:
  * the whole range [-708, 709], the energies' range [-40, 40], [-1, 1], and |x| < 1e-8;
  * plus the reduction boundaries x = (k + 1/2) ln2 +- a few ulps. Bounds: e^x 1.25 ulp,
- * e^x - 1 2.5 ulp (measured 1.0 and 2.1; libm itself is within about 0.5-1 ulp). Special arguments: 0, tiny,
+ * e^x - 1 2.5 ulp (measured 1.0 and 2.1; libm itself is within about 0.5-1 ulp), one ulp
+ * wider where long double has no extended precision (valgrind), against libm. Special arguments: 0, tiny,
  * NaN, +-inf, overflow (inf), underflow (0 and -1), and odd counts in qrhi_vexp. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "qrh_test.h"
 #include "qrh_vexp.h"
+
+/* Reference precision: valgrind runs x87 long double at double precision, so there (and
+ * on targets where long double is double) the references are libm's exp / expm1 (within
+ * about 1 ulp themselves) and the bounds widen by 1 ulp. */
+static int extended_reference(void) {
+  volatile long double x = 1.0L;
+  x += 1e-18L;
+  return x != 1.0L;
+}
+static long double ref_exp(double x) { return extended_reference() ? expl((long double)x) : (long double)exp(x); }
+static long double ref_expm1(double x) {
+  return extended_reference() ? expm1l((long double)x) : (long double)expm1(x);
+}
 
 /* |got - ref| in units of the spacing of doubles at ref */
 static double ulps(double got, long double ref) {
@@ -25,8 +40,8 @@ static void sweep(qrh_rng *rng, double lo, double hi, int n, double *we, double 
     double x[2] = {qrh_rng_uniform(rng, lo, hi), qrh_rng_uniform(rng, lo, hi)}, e[2], m[2];
     qrhi_vexp2(x, e, m);
     for (int j = 0; j < 2; j++) {
-      *we = fmax(*we, ulps(e[j], expl((long double)x[j])));
-      *wm = fmax(*wm, ulps(m[j], expm1l((long double)x[j])));
+      *we = fmax(*we, ulps(e[j], ref_exp(x[j])));
+      *wm = fmax(*wm, ulps(m[j], ref_expm1(x[j])));
     }
   }
 }
@@ -54,16 +69,18 @@ static void test_vexp_accuracy(void **state) {
       for (int s = 0; s > d; s--) x[0] = nextafter(x[0], -INFINITY), x[1] = nextafter(x[1], -INFINITY);
       qrhi_vexp2(x, e, m);
       for (int j = 0; j < 2; j++) {
-        we = fmax(we, ulps(e[j], expl((long double)x[j])));
-        wm = fmax(wm, ulps(m[j], expm1l((long double)x[j])));
+        we = fmax(we, ulps(e[j], ref_exp(x[j])));
+        wm = fmax(wm, ulps(m[j], ref_expm1(x[j])));
       }
     }
   }
   qrh_report("vexp.exp_ulps.boundaries", we);
   qrh_report("vexp.expm1_ulps.boundaries", wm);
   we_all = fmax(we_all, we), wm_all = fmax(wm_all, wm);
-  qrh_report_max("vexp.exp_ulps", we_all, 1.25);
-  qrh_report_max("vexp.expm1_ulps", wm_all, 2.5);
+  const double widen = extended_reference() ? 0.0 : 1.0;
+  if (!extended_reference()) printf("vexp: no extended long double here: references are libm\n");
+  qrh_report_max("vexp.exp_ulps", we_all, 1.25 + widen);
+  qrh_report_max("vexp.expm1_ulps", wm_all, 2.5 + widen);
 }
 
 static void test_vexp_special(void **state) {
