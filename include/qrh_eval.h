@@ -59,6 +59,14 @@ int qrh_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point 
 int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double sigma[6],
                     double ddsdde[36], qrh_error *err);
 
+/* The total-Lagrangian UMAT path: from C (Voigt c[6], global frame) the 2nd
+ * Piola-Kirchhoff stress S[6] and, when dSdE is non-NULL, the material tangent dS/dE
+ * (as qrh_eval_C's material), with W (may be NULL), and nothing else. Agrees with
+ * qrh_eval_C to round-off (tests/test_core_stress.c). Errors: NONFINITE, DOMAIN (C not
+ * positive definite, energy undefined, overflow); on error S, dSdE and *W are zero. */
+int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6],
+                 double dSdE[36], qrh_error *err);
+
 /* Many points through qrh_eval_cauchy: F is n x 9, W n (may be NULL), sigma n x 6,
  * ddsdde n x 36 (NULL: stress only). Stops at the first error, returns it with
  * *ifail = its index (n when all succeeded); points before it are filled. */

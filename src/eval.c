@@ -87,6 +87,59 @@ int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *
   return QRH_OK;
 }
 
+int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6],
+                 double dSdE[36], qrh_error *err) {
+  int st = check_material(m, err);
+  if (st == QRH_OK && (!c || !S))
+    st = qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_pk2: NULL C or S");
+  double cm[6], r[6], w = 0, th[6], ch[36];
+  if (st == QRH_OK) {
+    if (m->has_axes) { /* Cm = A^T C A */
+      double At[9], MAt[36];
+      qrhi_mat3_transpose(m->axes, At);
+      qrhi_sym_push(At, MAt);
+      qrhi_sym6_mul(MAt, c, cm);
+    } else {
+      memcpy(cm, c, sizeof cm);
+    }
+    st = qrh_cholesky(cm, r, err);
+  }
+  if (st == QRH_OK && qrhi_eval_qframe(m, r, &w, NULL, th, dSdE ? ch : NULL) != QRH_OK)
+    st = qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
+                       m->type->name, r[0] * r[1] * r[2]);
+  if (st == QRH_OK) {
+    /* S = A (R^-1 tau^ R^-T) A^T; dS/dE = M(A R^-1) (ctau - stress terms) M(A R^-1)^T,
+     * the pull-back of the Truesdell tangent (qrh_eval.h step 4), symmetric */
+    double Ri[9], P[9];
+    qrhi_upper_inverse(r, Ri);
+    if (m->has_axes)
+      qrhi_mat3_mul(m->axes, Ri, P);
+    else
+      memcpy(P, Ri, sizeof P);
+    sym_rotate(P, th, S);
+    double z = w * 0.0;
+    for (int k = 0; k < 6; k++) z += S[k] * 0.0;
+    if (dSdE) {
+      double cs[36], MP[36];
+      qrhi_jaumann_to_spatial(th, ch, cs);
+      qrhi_sym_push(P, MP);
+      qrhi_tangent_rotate_sym(MP, cs, 1.0, dSdE);
+      for (int k = 0; k < 36; k++) z += dSdE[k] * 0.0;
+    }
+    if (isfinite(z)) {
+      if (W) *W = w;
+      return QRH_OK;
+    }
+    st = qrh_error_set(err, QRH_ERR_DOMAIN,
+                       "model %s: non-finite stress or tangent (overflow) at J = %.6g",
+                       m->type->name, r[0] * r[1] * r[2]);
+  }
+  if (W) *W = 0;
+  if (S) memset(S, 0, 6 * sizeof *S);
+  if (dSdE) memset(dSdE, 0, 36 * sizeof *dSdE);
+  return st;
+}
+
 int qrh_eval_C(const qrh_material *m, const double c[6], unsigned want, qrh_point *out,
                qrh_error *err) {
   if (!out) return qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_C: NULL output");

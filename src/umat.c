@@ -289,13 +289,14 @@ static void run(const umat_call *u, int entry_mode) {
       const double Ek = u->stran[k] + u->dstran[k];
       c[map[k]] = map[k] < 3 ? 1.0 + 2.0 * Ek : Ek;
     }
-    if (qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &pt, &e) != QRH_OK) {
+    double S[6], dd[36], w; /* the lean entry: S and dS/dE only */
+    if (qrh_eval_pk2(&m, c, &w, S, dd, &e) != QRH_OK) {
       fail(u, &m, 1, map, e.msg);
       return;
     }
-    for (int k = 0; k < n; k++) u->stress[k] = pt.pk2[map[k]];
-    put_tangent(u, map, pt.material);
-    *u->sse = pt.energy;
+    for (int k = 0; k < n; k++) u->stress[k] = S[map[k]];
+    put_tangent(u, map, dd);
+    *u->sse = w;
     return;
   }
   /* NLGEOM: F from DFGRD1 (column-major: DFGRD1(i,j) = d[i + 3j]). */

@@ -165,12 +165,17 @@ static void test_eval_allocates_nothing(void **state) {
         if (qrh_eval_cauchy_many(&m, NPT, &F[0][0], lean_w, &lean_s[0][0], &lean_d[0][0], &ifail, &e) != QRH_OK)
           nbad++;
         calls += NPT + 1;
+        for (int k = 0; k < 8; k++) { /* the TL lean entry */
+          double S[6], L[36], w;
+          if (qrh_eval_pk2(&m, C[k], &w, S, k % 2 ? L : NULL, &e) != QRH_OK) nbad++;
+          calls++;
+        }
         stop();
         total_alloc += n_alloc;
         total_free += n_free;
       }
   }
-  printf("qrh_eval/qrh_eval_C/qrh_eval_many/qrh_eval_cauchy(_many) calls: %ld, allocations %ld, frees %ld\n", calls,
+  printf("qrh_eval/qrh_eval_C/qrh_eval_many/qrh_eval_cauchy(_many)/qrh_eval_pk2 calls: %ld, allocations %ld, frees %ld\n", calls,
          total_alloc, total_free);
   qrh_report("alloc_calls_evaluated", (double)calls);
   qrh_report("alloc_count", (double)total_alloc);

@@ -545,6 +545,60 @@ static void test_eval_cauchy(void **state) {
   assert_int_equal(qrh_eval_cauchy_many(&m, -1, Fs2, NULL, sg2, dd2, &ifail, &e), QRH_ERR_ARG);
 }
 
+/* qrh_eval_pk2 (the total-Lagrangian UMAT path) against qrh_eval_C for every model, sample
+ * cases, with and without material axes; errors zero the outputs. */
+static void test_eval_pk2(void **state) {
+  (void)state;
+  qrh_rng rng = {123};
+  double ws = 0, wl = 0;
+  for (int mi = 0; qrh_models[mi]; mi++) {
+    const qrh_model_type *t = qrh_models[mi];
+    for (int ic = 0; ic < NSAMPLE; ic++)
+      for (int ax = 0; ax < 2; ax++) {
+        qrh_material m;
+        setup(&m, t, sample_cases[ic]);
+        if (ax) {
+          const double a[3] = {1, 0.4, -0.3}, b[3] = {0.2, 1, 0.5};
+          assert_int_equal(qrh_material_set_axes(&m, a, b, NULL), QRH_OK);
+        }
+        for (int n = 0; n < 6; n++) {
+          double F[9], c[6];
+          qrh_rng_deformation(&rng, 0.6, 1.6, F);
+          for (int I = 0; I < 6; I++) {
+            double x = 0;
+            for (int k = 0; k < 3; k++) x += F[3 * k + vi[I]] * F[3 * k + vj[I]];
+            c[I] = x;
+          }
+          qrh_point y;
+          assert_int_equal(qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
+          double S[6], L[36], w, S0[6], w0;
+          assert_int_equal(qrh_eval_pk2(&m, c, &w, S, L, NULL), QRH_OK);
+          ws = fmax(ws, qrh_assert_close_array(S, y.pk2, 6, 0, 1e-13, t->name));
+          wl = fmax(wl, qrh_assert_close_array(L, y.material, 36, 0, 1e-13, t->name));
+          qrh_assert_close(w, y.energy, 1e-13, 1e-13 * qrh_max_abs(y.pk2, 6), "energy");
+          assert_int_equal(qrh_eval_pk2(&m, c, &w0, S0, NULL, NULL), QRH_OK);
+          assert_memory_equal(S0, S, sizeof S);
+          assert_true(w0 == w);
+        }
+      }
+  }
+  qrh_report_max("eval_pk2_vs_eval_C.pk2", ws, 1e-13);
+  qrh_report_max("eval_pk2_vs_eval_C.material", wl, 1e-13);
+  qrh_material m;
+  setup(&m, &qrh_model_qr_separable, "II.1");
+  qrh_error e;
+  double S[6], L[36], w = 7;
+  const double cneg[6] = {-0.2, 1, 1, 0, 0, 0}, cnan[6] = {1, 1, NAN, 0, 0, 0};
+  memset(S, 0x5a, sizeof S);
+  memset(L, 0x5a, sizeof L);
+  assert_int_equal(qrh_eval_pk2(&m, cneg, &w, S, L, &e), QRH_ERR_DOMAIN);
+  assert_non_null(strstr(e.msg, "positive definite"));
+  assert_true(w == 0.0 && S[0] == 0.0 && L[35] == 0.0);
+  assert_int_equal(qrh_eval_pk2(&m, cnan, NULL, S, NULL, &e), QRH_ERR_NONFINITE);
+  assert_int_equal(qrh_eval_pk2(NULL, cneg, NULL, S, L, &e), QRH_ERR_ARG);
+  assert_int_equal(qrh_eval_pk2(&m, cneg, NULL, NULL, L, &e), QRH_ERR_ARG);
+}
+
 /* `qrhyper eval` prints one JSON object with the documented keys; bad input exits 2 with
  * a one-line message. */
 static void test_cli_eval(void **state) {
@@ -584,6 +638,7 @@ int main(void) {
       cmocka_unit_test(test_errors),
       cmocka_unit_test(test_fused_vs_generic),
       cmocka_unit_test(test_eval_cauchy),
+      cmocka_unit_test(test_eval_pk2),
       cmocka_unit_test(test_cli_eval),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,6 +1,6 @@
 /* test_extreme.c - extreme but valid input (issue 7): principal stretches 1e-3 and 1e3,
  * J near 0, huge shears, for every registry model, several cases, every volumetric
- * function and both QR methods, through qrh_eval, qrh_eval_cauchy and qrh_eval_C.
+ * function and both QR methods, through qrh_eval, qrh_eval_cauchy, qrh_eval_C and qrh_eval_pk2.
  * Contract (qrh_eval.h): either QRH_OK with every returned quantity finite (J, lambda,
  * gamma, energy, Q, R, tau, cauchy, pk2 and each requested tangent), or an error status
  * (DOMAIN / NONFINITE) with a non-empty message and the output fully zero. NaN or Inf
@@ -190,6 +190,21 @@ static void sweep_material(qrh_material *m) {
     qrh_point pt;
     qrh_error e;
     memset(&e, 0, sizeof e);
+    {
+      double S[6], L[36], W = 1;
+      qrh_error e2;
+      memset(&e2, 0, sizeof e2);
+      const int sl = qrh_eval_pk2(m, c, &W, S, L, &e2);
+      if (sl == QRH_OK) {
+        if (!(isfinite(W) && all_finite(S, 6) && all_finite(L, 36)))
+          violation("%s qrh_eval_pk2: non-finite result returned as success (point %d)",
+                    m->type->name, k);
+      } else if (!(sl == QRH_ERR_DOMAIN || sl == QRH_ERR_NONFINITE) || e2.msg[0] == '\0' ||
+                 W != 0.0 || S[0] != 0.0 || L[0] != 0.0) {
+        violation("%s qrh_eval_pk2: status %d '%s' (or output not zeroed)", m->type->name, sl,
+                  e2.msg);
+      }
+    }
     int st = qrh_eval_C(m, c, QRH_WANT_MATERIAL, &pt, &e);
     if (st == QRH_OK && !(all_finite(pt.pk2, 6) && all_finite(pt.material, 36) &&
                           isfinite(pt.energy) && all_finite(pt.tau, 6) && all_finite(pt.cauchy, 6)))

@@ -288,7 +288,10 @@ static void test_total_lagrangian(void **state) {
             dstran[a] = E - stran[a];
             Cu[a] = a < 3 ? 1.0 + 2.0 * (stran[a] + dstran[a]) : stran[a] + dstran[a];
           }
-          if (qrh_eval_C(&m, Cu, QRH_WANT_MATERIAL, &pt, &e)) fail_msg("%s", e.msg);
+          /* the reference: qrh_eval_pk2, the entry the TL adapter calls (its agreement with
+           * qrh_eval_C is tested in test_core_stress.c) */
+          memset(&pt, 0, sizeof pt);
+          if (qrh_eval_pk2(&m, Cu, &pt.energy, pt.pk2, pt.material, &e)) fail_msg("%s", e.msg);
           for (int which = 0; which < 3; which++) {
             call_t c;
             call_init(&c, 3, nt == 6 ? 3 : 1);
@@ -300,7 +303,7 @@ static void test_total_lagrangian(void **state) {
             else if (which == 1) call_umat(qrhyper_umat_tl_, &c, "ANY");
             else call_umat(umat_, &c, "FORCED_BY_PROPS");
             assert_true(*c.pnewdt == 1.0);
-            double w = compare(&c, nt == 6 ? MAP6 : MAP4, pt.pk2, pt.material, "TL vs qrh_eval_C");
+            double w = compare(&c, nt == 6 ? MAP6 : MAP4, pt.pk2, pt.material, "TL vs qrh_eval_pk2");
             if (w > worst) worst = w;
             check_guards(&c);
           }
@@ -308,7 +311,7 @@ static void test_total_lagrangian(void **state) {
       }
     }
   }
-  qrh_report("umat_tl_vs_eval_C", worst);
+  qrh_report("umat_tl_vs_eval_pk2", worst);
 }
 
 /* Failure: PNEWDT cut, STRESS as passed in, DDSDDE defined, guards intact. */

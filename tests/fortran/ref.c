@@ -1,5 +1,5 @@
 /* ref.c - C-API reference for the Fortran UMAT caller (tests/fortran/umat_caller.f90):
- * the same material through qrh_material_setup + qrh_eval / qrh_eval_C, converted to the
+ * the same material through qrh_material_setup + qrh_eval_cauchy / qrh_eval_pk2, converted to the
  * Fortran layouts here, independently of src/umat.c (THEORY.md section 5). */
 #include <string.h>
 
@@ -20,7 +20,8 @@ int ref_eval(int model, const double *params, int np, int case_code, int tl, con
   if (tl) {
     double c[6] = {1, 1, 1, 0, 0, 0};
     for (int k = 0; k < ntens; k++) c[k] = k < 3 ? 1.0 + 2.0 * e[k] : e[k];
-    st = qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &pt, &err);
+    memset(&pt, 0, sizeof pt); /* the entry the TL adapter calls */
+    st = qrh_eval_pk2(&m, c, &pt.energy, pt.pk2, pt.material, &err);
     s = pt.pk2, t = pt.material;
   } else {
     double F[9];

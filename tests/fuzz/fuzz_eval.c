@@ -1,6 +1,6 @@
 /* fuzz_eval.c - libFuzzer target (1b): bytes -> model, case, parameters, options, material
  * axes, F and want through qrh_material_setup / set_vol / set_qr_method / set_axes and
- * qrh_eval, qrh_eval_C, qrh_eval_many, qrh_eval_cauchy. Invariants (abort = finding): a status is QRH_OK or
+ * qrh_eval, qrh_eval_C, qrh_eval_many, qrh_eval_cauchy, qrh_eval_pk2. Invariants (abort = finding): a status is QRH_OK or
  * a documented error with a message; on QRH_OK every returned quantity (and each requested
  * tangent) is finite; on error the output record is all zero. */
 #include <stdio.h>
@@ -72,6 +72,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (st == QRH_OK && !(fuzz_finite(pt[0].pk2, 6) && isfinite(pt[0].energy) &&
                         (!(want & QRH_WANT_MATERIAL) || fuzz_finite(pt[0].material, 36))))
     abort();
+  { /* the TL lean entry: finite on success, zero with a message on error */
+    double w = 1, S[6], L[36];
+    memset(&e, 0, sizeof e);
+    const int sl = qrh_eval_pk2(&m, cv, &w, S, (want & 4u) ? L : NULL, &e);
+    if (sl == QRH_OK) {
+      if (!isfinite(w) || !fuzz_finite(S, 6) || ((want & 4u) && !fuzz_finite(L, 36))) abort();
+    } else {
+      if (e.msg[0] == '\0' || w != 0.0) abort();
+      for (int k = 0; k < 6; k++)
+        if (S[k] != 0.0) abort();
+    }
+  }
   /* the lean entry: same status as qrh_eval (fused route and symmetric rotation are
    * different code), finite on success, zero on error */
   {
