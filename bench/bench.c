@@ -12,6 +12,8 @@
  *   (e)  qr-separable through qrh_eval (the full qrh_point record), qr-separable through
  *        the generic chain rule (its descriptor copied without the fused separable form),
  *        and qr-neo-hookean through qrh_eval,
+ *   (f)  qr-separable and qr-neo-hookean through qrh_eval_pk2 from C = F^T F (the
+ *        total-Lagrangian UMAT path, CalculiX's @ABAQUS_ interface; C precomputed),
  * interleaved (every repetition times every variant once, in turn): ns is the median over
  * the repetitions; a ratio is the median over repetitions of the variant's time divided
  * by (a)'s time in the same repetition (same process, adjacent passes). Then the array
@@ -89,9 +91,13 @@ static double bench_now(void) {
 typedef struct {
   const char *label;
   int baseline;        /* 1: bench_nh_umat */
-  int full;            /* 1: qrh_eval (full qrh_point record); 0: qrh_eval_cauchy */
+  int full;            /* 1: qrh_eval (full qrh_point record); 2: qrh_eval_pk2 from
+                        * C = F^T F (the total-Lagrangian UMAT path); 0: qrh_eval_cauchy */
   qrh_material m;
 } bench_variant;
+
+/* C = F^T F of every point (Voigt), for the total-Lagrangian variant. */
+static double *bench_C;
 
 /* Time one pass over all points; returns ns per point, or -1 on an evaluation error. */
 static double bench_pass(const bench_variant *v, const double *F, int n, int tangent) {
@@ -104,12 +110,18 @@ static double bench_pass(const bench_variant *v, const double *F, int n, int tan
       if (bench_nh_umat(props, F + 9 * k, s, tangent ? d : NULL)) return -1;
       acc += s[0] + (tangent ? d[7] : 0.0);
     }
-  } else if (v->full) {
+  } else if (v->full == 1) {
     qrh_point pt;
     const unsigned want = tangent ? QRH_WANT_DDSDDE : 0u;
     for (int k = 0; k < n; k++) {
       if (qrh_eval(&v->m, F + 9 * k, want, &pt, NULL)) return -1;
       acc += pt.cauchy[0] + pt.ddsdde[7];
+    }
+  } else if (v->full == 2) {
+    double S[6], L[36] = {0}, w;
+    for (int k = 0; k < n; k++) {
+      if (qrh_eval_pk2(&v->m, bench_C + 6 * k, &w, S, tangent ? L : NULL, NULL)) return -1;
+      acc += S[0] + L[7];
     }
   } else {
     double s[6], d[36] = {0}, w;
@@ -212,7 +224,7 @@ int cli_bench(int argc, char **argv) {
     return cli_fail("bench", "--seed %g: need an integer in [0, 9e15]", ds);
   const int n = (int)dn, reps = (int)dr;
 
-  double *F = malloc(sizeof(double) * 9 * (size_t)n);
+  double *F = malloc(sizeof(double) * 15 * (size_t)n); /* F (n x 9), then C (n x 6) */
   /* one block of array-entry outputs: W, sigma (x 6), DDSDDE (x 36) */
   double *blk = malloc(sizeof(double) * 43 * BENCH_BLOCK);
   if (!F || !blk) {
@@ -223,6 +235,13 @@ int cli_bench(int argc, char **argv) {
   double *blk_w = blk, *blk_s = blk + BENCH_BLOCK, *blk_d = blk + 7 * BENCH_BLOCK;
   bench_rng rng = {(uint64_t)ds};
   for (int k = 0; k < n; k++) bench_deformation(&rng, F + 9 * k);
+  bench_C = F + 9 * (size_t)n; /* allocated with F */
+  for (int k = 0; k < n; k++) {
+    static const int vi[6] = {0, 1, 2, 0, 0, 1}, vj[6] = {0, 1, 2, 1, 2, 2};
+    const double *f = F + 9 * k;
+    for (int a = 0; a < 6; a++)
+      bench_C[6 * k + a] = f[vi[a]] * f[vj[a]] + f[3 + vi[a]] * f[3 + vj[a]] + f[6 + vi[a]] * f[6 + vj[a]];
+  }
 
   static const double nhp[2] = {1.0, 50.0};
   static const double sep[5] = {1.5, -18.0, 1.0, 5.0, 50.0};
@@ -239,14 +258,17 @@ int cli_bench(int argc, char **argv) {
   rc |= bench_setup(&v[nv++], "(d)  qr-separable I.7 LAPACK QR", "qr-separable", "I.7", 1, 0, sep, 5);
   rc |= bench_setup(&v[nv++], "(d)  qr-separable II.9 LAPACK QR", "qr-separable", "II.9", 1, 0, sep, 5);
   rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1, qrh_eval record", "qr-separable", "I.1", 0, 1, sep, 5);
+  const int i_generic = nv;
   rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1 generic route", "qr-separable", "I.1", 0, 0, sep, 5);
   rc |= bench_setup(&v[nv++], "(e)  qr-neo-hookean II.1, qrh_eval record", "qr-neo-hookean", "II.1", 0, 1, nhp, 2);
+  rc |= bench_setup(&v[nv++], "(f)  qr-separable I.1, TL: qrh_eval_pk2", "qr-separable", "I.1", 0, 2, sep, 5);
+  rc |= bench_setup(&v[nv++], "(f)  qr-neo-hookean II.1, TL: qrh_eval_pk2", "qr-neo-hookean", "II.1", 0, 2, nhp, 2);
   /* (e) generic route: the same descriptor without its fused separable form */
   static qrh_model_type generic;
   generic = qrh_model_qr_separable;
   generic.separable = NULL;
   generic.separable_cx = NULL;
-  v[nv - 2].m.type = &generic;
+  v[i_generic].m.type = &generic;
   const int first_c = 3, last_c = 5;
   if (rc) {
     free(F);
