@@ -113,17 +113,6 @@ void QFN(qrhi_jaumann_to_spatial)(const QS tau[6], const QS ctau[36], QS c[36]) 
   QRH_UNROLL(36) for (int k = 0; k < 36; k++) c[k] = ctau[k] - S[k];
 }
 
-/* tau^_ij = sum_{k >= j} G_ik R_jk for i <= j (THEORY section 4); G, R upper 3x3. */
-static inline void QFN(tau_from_gradient)(const QS G3[9], const QS R3[9], QS tau[6]) {
-  /* unrolled (upper-triangular G, R): same terms in the same order as the sum over k */
-  tau[0] = G3[0] * R3[0] + G3[1] * R3[1] + G3[2] * R3[2];
-  tau[1] = G3[4] * R3[4] + G3[5] * R3[5];
-  tau[2] = G3[8] * R3[8];
-  tau[3] = G3[1] * R3[4] + G3[2] * R3[5];
-  tau[4] = G3[2] * R3[8];
-  tau[5] = G3[5] * R3[8];
-}
-
 static void QFN(upper_from_r)(const QS r[6], QS R3[9]) {
   R3[0] = r[0]; R3[1] = r[3]; R3[2] = r[4];
   R3[3] = 0;    R3[4] = r[1]; R3[5] = r[5];
@@ -200,9 +189,7 @@ int QFN(qrhi_eval_qframe_generic)(const QMAT *m, const QS r[6], QS *W, QS v[7], 
     for (int k = 0; k < 7; k++) s += g[k] * dv[6 * k + a];
     G[a] = s;
   }
-  QS G3[9];
-  QFN(upper_from_r)(G, G3);
-  QFN(tau_from_gradient)(G3, R3, tau);
+  QFN(tau_map)(r, G, 1, tau);
   if (!ctau) return QRH_OK;
   /* Hr = dv^T H dv + sum_k g_k d2v_k. Fixed-size loops are unrolled so the compiler
    * vectorizes across columns; the columns R12, R13, R23 of dv vanish in the rows J, l1,

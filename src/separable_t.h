@@ -14,7 +14,7 @@
  * g13 = N / R_tt with N = R13 - b R12 R23 / R22; each adds h_c' dg_c to the gradient and
  * h_c'' dg_c (x) dg_c + h_c' d2g_c to the Hessian in r, over its few nonzero entries.
  * The Kirchhoff stress and Jaumann tangent then follow from G = dW/dR and Hr as in the
- * generic route (tau_from_gradient, ctau_from_hessian). */
+ * generic route (tau_map, ctau_from_hessian in eval_t.h). */
 
 #ifdef QRH_CX
 #define QSEPARABLE(m) ((qrh_separable_cx_fn)(m)->type->separable_cx)
@@ -61,10 +61,7 @@ static int QFN(sep_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[
   G[4] += s.dh[1] * d13[0];
   G[t] += s.dh[1] * d13[1];
   if (b) G[3] += s.dh[1] * d13[2], G[5] += s.dh[1] * d13[3], G[1] += s.dh[1] * d13[4];
-  QS R3[9], G3[9];
-  QFN(upper_from_r)(r, R3);
-  QFN(upper_from_r)(G, G3);
-  QFN(tau_from_gradient)(G3, R3, tau);
+  QFN(tau_map)(r, G, 1, tau);
   if (!ctau) return QRH_OK;
   /* Hessian in r (symmetric): the J-stretch block, then each shear's few entries. */
   QS Hr[36] = {0};
