@@ -32,12 +32,32 @@ int qrh_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point 
   return qrhi_eval(m, F, want, out, err);
 }
 
+/* Common tail of the lean entries: the overflow guard (z = sum of x * 0 over the outputs:
+ * NaN exactly when one of them is not finite), W, and zeroed outputs (a[6], b[36], either
+ * may be NULL) on any error. */
+static int lean_finish(const qrh_material *m, int st, double z, double w, const double r[6],
+                       double *W, double *a, double *b, qrh_error *err) {
+  if (st == QRH_OK) {
+    if (isfinite(z)) {
+      if (W) *W = w;
+      return QRH_OK;
+    }
+    st = qrh_error_set(err, QRH_ERR_DOMAIN,
+                       "model %s: non-finite stress or tangent (overflow) at J = %.6g",
+                       m->type->name, r[0] * r[1] * r[2]);
+  }
+  if (W) *W = 0;
+  if (a) memset(a, 0, 6 * sizeof *a);
+  if (b) memset(b, 0, 36 * sizeof *b);
+  return st;
+}
+
 int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double sigma[6],
                     double ddsdde[36], qrh_error *err) {
   int st = check_material(m, err);
   if (st == QRH_OK && (!F || !sigma))
     st = qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_cauchy: NULL F or sigma");
-  double Q[9], Qg[9], r[6], w = 0, th[6], ch[36];
+  double Q[9], Qg[9], r[6], w = 0, th[6], ch[36], z = 0;
   if (st == QRH_OK) st = eval_frame(m, F, Q, Qg, r, err);
   /* 1/J now: the division overlaps the model evaluation instead of following it */
   const double iJ = st == QRH_OK ? 1.0 / (r[0] * r[1] * r[2]) : 0.0;
@@ -48,7 +68,7 @@ int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double 
     /* sigma = Qg tau^ Qg^T / J; DDSDDE = M(Qg) ctau M(Qg)^T / J (qrh_eval.h step 4) */
     double t[6];
     sym_rotate(Qg, th, t);
-    double z = w * 0.0;
+    z = w * 0.0;
     for (int k = 0; k < 6; k++) sigma[k] = t[k] * iJ, z += sigma[k] * 0.0;
     if (ddsdde) {
       double MQ[36];
@@ -56,18 +76,8 @@ int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double 
       qrhi_tangent_rotate_sym(MQ, ch, iJ, ddsdde);
       for (int k = 0; k < 36; k++) z += ddsdde[k] * 0.0;
     }
-    if (isfinite(z)) {
-      if (W) *W = w;
-      return QRH_OK;
-    }
-    st = qrh_error_set(err, QRH_ERR_DOMAIN,
-                       "model %s: non-finite stress or tangent (overflow) at J = %.6g",
-                       m->type->name, r[0] * r[1] * r[2]);
   }
-  if (W) *W = 0;
-  if (sigma) memset(sigma, 0, 6 * sizeof *sigma);
-  if (ddsdde) memset(ddsdde, 0, 36 * sizeof *ddsdde);
-  return st;
+  return lean_finish(m, st, z, w, r, W, sigma, ddsdde, err);
 }
 
 int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *W,
@@ -92,7 +102,7 @@ int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6
   int st = check_material(m, err);
   if (st == QRH_OK && (!c || !S))
     st = qrh_error_set(err, QRH_ERR_ARG, "qrh_eval_pk2: NULL C or S");
-  double cm[6], r[6], w = 0, th[6], ch[36];
+  double cm[6], r[6], w = 0, th[6], ch[36], z = 0;
   if (st == QRH_OK) {
     if (m->has_axes) { /* Cm = A^T C A */
       double At[9], MAt[36];
@@ -117,7 +127,7 @@ int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6
     else
       memcpy(P, Ri, sizeof P);
     sym_rotate(P, th, S);
-    double z = w * 0.0;
+    z = w * 0.0;
     for (int k = 0; k < 6; k++) z += S[k] * 0.0;
     if (dSdE) {
       double cs[36], MP[36];
@@ -126,18 +136,8 @@ int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6
       qrhi_tangent_rotate_sym(MP, cs, 1.0, dSdE);
       for (int k = 0; k < 36; k++) z += dSdE[k] * 0.0;
     }
-    if (isfinite(z)) {
-      if (W) *W = w;
-      return QRH_OK;
-    }
-    st = qrh_error_set(err, QRH_ERR_DOMAIN,
-                       "model %s: non-finite stress or tangent (overflow) at J = %.6g",
-                       m->type->name, r[0] * r[1] * r[2]);
   }
-  if (W) *W = 0;
-  if (S) memset(S, 0, 6 * sizeof *S);
-  if (dSdE) memset(dSdE, 0, 36 * sizeof *dSdE);
-  return st;
+  return lean_finish(m, st, z, w, r, W, S, dSdE, err);
 }
 
 int qrh_eval_C(const qrh_material *m, const double c[6], unsigned want, qrh_point *out,
