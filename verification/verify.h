@@ -72,6 +72,26 @@ int vf_write_table(const char *cmd, const vf_out *o, const char *header, const d
 int vf_copy_refs(const char *cmd, const vf_out *o, int argc, char **argv, const char **refs,
                  char base[][256]);
 
+/* " name=value" for every parameter of m (the drivers' header lines). */
+void vf_print_params(const qrh_material *m);
+
+/* Path errors against the closed form, normwise per row and floored at VF_FLOOR of the
+ * path maxima: sigma (6 values at column s) vs the closed form (nref values at column cf,
+ * the rest taken as 0) into column err, W (column w) vs column cfw into column err + 1;
+ * the maxima over the path in *es, *ew. */
+void vf_path_errors(double *rows, int n, int ncol, int s, int cf, int nref, int w, int cfw,
+                    int err, double *es, double *ew);
+/* The two closed-form comparison lines (sigma, energy against tol), or why there is no
+ * closed form for PATH; returns 1 when a comparison failed. */
+int vf_report_closed(const qrh_material *m, int have_cf, double es, double ew, double tol,
+                     const char *path);
+/* Write the table (vf_write_table), copy the --ref CSVs (vf_copy_refs: *nref, refs,
+ * base) and open the gnuplot script DIR/NAME.gp (path); NULL after a message. */
+FILE *vf_table_and_script(const char *cmd, const vf_out *o, int argc, char **argv,
+                          const char *header, const double *rows, int n, int ncol,
+                          const char **refs, char base[][256], int *nref, char *path,
+                          int pathlen);
+
 /* ---- subcommands ---- */
 int vf_triaxial(int argc, char **argv);
 int vf_shear(int argc, char **argv);

@@ -133,7 +133,7 @@ int vf_cases(int argc, char **argv) {
     }
   }
   printf("# qrhyper verify cases: model %s, vol %s, params", base.type->name, qrh_vol_name(base.vol));
-  for (int q = 0; q < base.nparam; q++) printf(" %s=%g", base.type->param[q].name, base.p[q]);
+  vf_print_params(&base);
   printf("\n# triaxial F = diag(%g, %g, %g); shear12 F = I + %g e1(x)e2; shear21 F = I + %g e2(x)e1;\n"
          "# general F = [%g %g %g; %g %g %g; %g %g %g]\n", a[0], a[1], a[2], k, k, Fg[0], Fg[1],
          Fg[2], Fg[3], Fg[4], Fg[5], Fg[6], Fg[7], Fg[8]);

@@ -178,3 +178,46 @@ int vf_copy_refs(const char *cmd, const vf_out *o, int argc, char **argv, const 
     if (vf_copy_ref(cmd, o, q, refs[q], base[q], 256)) return -1;
   return nref;
 }
+
+void vf_print_params(const qrh_material *m) {
+  for (int k = 0; k < m->nparam; k++) printf(" %s=%g", m->type->param[k].name, m->p[k]);
+}
+
+void vf_path_errors(double *rows, int n, int ncol, int s, int cf, int nref, int w, int cfw,
+                    int err, double *es, double *ew) {
+  double smax = 0, wmax = 0;
+  *es = *ew = 0;
+  for (int k = 0; k < n; k++) {
+    const double *r = rows + (size_t)k * ncol;
+    for (int c = 0; c < nref; c++) smax = fmax(smax, fabs(r[cf + c]));
+    wmax = fmax(wmax, fabs(r[cfw]));
+  }
+  for (int k = 0; k < n; k++) {
+    double *r = rows + (size_t)k * ncol, ref[6] = {0, 0, 0, 0, 0, 0};
+    for (int c = 0; c < nref; c++) ref[c] = r[cf + c];
+    r[err] = vf_relerr(r + s, ref, 6, VF_FLOOR * smax);
+    r[err + 1] = vf_relerr(r + w, r + cfw, 1, VF_FLOOR * wmax);
+    *es = fmax(*es, r[err]);
+    *ew = fmax(*ew, r[err + 1]);
+  }
+}
+
+int vf_report_closed(const qrh_material *m, int have_cf, double es, double ew, double tol,
+                     const char *path) {
+  if (!have_cf) {
+    printf("# compare sigma vs closed form: no closed form (%s)\n", vf_closed_why(m, path));
+    return 0;
+  }
+  return vf_report("sigma vs closed form, max rel err", es, tol) |
+         vf_report("energy vs closed form, max rel err", ew, tol);
+}
+
+FILE *vf_table_and_script(const char *cmd, const vf_out *o, int argc, char **argv,
+                          const char *header, const double *rows, int n, int ncol,
+                          const char **refs, char base[][256], int *nref, char *path,
+                          int pathlen) {
+  if (vf_write_table(cmd, o, header, rows, n, ncol)) return NULL;
+  *nref = vf_copy_refs(cmd, o, argc, argv, refs, base);
+  if (*nref < 0) return NULL;
+  return vf_open(cmd, o, "gp", path, pathlen);
+}

@@ -548,7 +548,7 @@ int vf_mixed(int argc, char **argv) {
   /* header */
   printf("# qrhyper verify mixed %s%s%s\n# model %s, case %s, vol %s, params", file, T.title[0] ? ": " : "",
          T.title, m.type->name, m.kase->id, qrh_vol_name(m.vol));
-  for (int k = 0; k < m.nparam; k++) printf(" %s=%g", m.type->param[k].name, m.p[k]);
+  vf_print_params(&m);
   printf("\n# convention %s; prescribed F:", T.convention ? "symmetric (F = U)" : "upper (every F_ij independent)");
   for (int c = 0; c < 9; c++)
     if (bc.f_fixed & (1u << c)) printf(" F%d%d", c / 3 + 1, c % 3 + 1);

@@ -78,7 +78,7 @@ int vf_shear(int argc, char **argv) {
   int have_cf = vf_closed_shear(&m, 0.1, mv, nv, cfs, &cfW, &formula);
   printf("# qrhyper verify shear: model %s, case %s, vol %s, params", m.type->name,
          m.type->kind == QRH_KIND_QR ? m.kase->id : "none (isotropic)", qrh_vol_name(m.vol));
-  for (int k = 0; k < m.nparam; k++) printf(" %s=%g", m.type->param[k].name, m.p[k]);
+  vf_print_params(&m);
   printf("\n# path: F = I + k m(x)n, m = (%g, %g, %g), n = (%g, %g, %g), k = 0 .. %g, %d steps\n",
          mv[0], mv[1], mv[2], nv[0], nv[1], nv[2], kend, nsteps);
   printf("# closed form: %s\n", have_cf ? formula : vf_closed_why(&m, "this simple shear"));
@@ -124,21 +124,8 @@ int vf_shear(int argc, char **argv) {
       for (int c = 20; c < NCOL; c++) r[c] = NAN;
     }
   }
-  double smax = 0, wmax = 0, es = 0, ew = 0;
-  if (have_cf) {
-    for (int k = 0; k <= nsteps; k++) {
-      double *r = rows + (size_t)k * NCOL;
-      for (int c = 0; c < 6; c++) smax = fmax(smax, fabs(r[20 + c]));
-      wmax = fmax(wmax, fabs(r[26]));
-    }
-    for (int k = 0; k <= nsteps; k++) {
-      double *r = rows + (size_t)k * NCOL;
-      r[18] = vf_relerr(r + 1, r + 20, 6, VF_FLOOR * smax);
-      r[19] = vf_relerr(r + 10, r + 26, 1, VF_FLOOR * wmax);
-      es = fmax(es, r[18]);
-      ew = fmax(ew, r[19]);
-    }
-  }
+  double es = 0, ew = 0;
+  if (have_cf) vf_path_errors(rows, nsteps + 1, NCOL, 1, 20, 6, 10, 26, 18, &es, &ew);
   for (int k = 0; k <= nsteps; k++) {
     double *r = rows + (size_t)k * NCOL;
     printf("%10.6f %14.8e %14.8e %14.8e %14.8e %14.8e %14.8e %14.8e %14.8e %14.8e %14.8e %9.6f %9.2e %9.2e\n",
@@ -149,12 +136,7 @@ int vf_shear(int argc, char **argv) {
   if (aligned)
     bad |= vf_report("kinematics (J = 1, lambda = 1, gamma_c = k, others 0), max abs err", kinerr,
                      8 * DBL_EPSILON);
-  if (have_cf) {
-    bad |= vf_report("sigma vs closed form, max rel err", es, tol);
-    bad |= vf_report("energy vs closed form, max rel err", ew, tol);
-  } else {
-    printf("# compare sigma vs closed form: no closed form (%s)\n", vf_closed_why(&m, "this simple shear"));
-  }
+  bad |= vf_report_closed(&m, have_cf, es, ew, tol, "this simple shear");
   if (o.dir) {
     char path[1024], header[512];
     snprintf(header, sizeof header,
@@ -163,14 +145,9 @@ int vf_shear(int argc, char **argv) {
              "cf_s_mn cf_N1 cf_N2\n", m.type->name, m.kase->id);
     const char *refs[VF_MAX_REFS];
     char refbase[VF_MAX_REFS][256];
-    int nref = -1;
-    if (vf_write_table(CMD, &o, header, rows, nsteps + 1, NCOL) == 0)
-      nref = vf_copy_refs(CMD, &o, argc, argv, refs, refbase);
-    if (nref < 0) {
-      free(rows);
-      return 2;
-    }
-    FILE *g = vf_open(CMD, &o, "gp", path, sizeof path);
+    int nref = 0;
+    FILE *g = vf_table_and_script(CMD, &o, argc, argv, header, rows, nsteps + 1, NCOL, refs,
+                                  refbase, &nref, path, sizeof path);
     if (!g) {
       free(rows);
       return 2;

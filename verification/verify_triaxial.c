@@ -54,7 +54,7 @@ int vf_triaxial(int argc, char **argv) {
   int have_cf = vf_closed_triaxial(&m, probe, cfs, &cfW, &formula);
   printf("# qrhyper verify triaxial: model %s, case %s, vol %s, params", m.type->name,
          m.type->kind == QRH_KIND_QR ? m.kase->id : "none (isotropic)", qrh_vol_name(m.vol));
-  for (int k = 0; k < m.nparam; k++) printf(" %s=%g", m.type->param[k].name, m.p[k]);
+  vf_print_params(&m);
   printf("\n# path: ");
   if (uniaxial) printf("isochoric uniaxial a = (s, s^-1/2, s^-1/2), s = 1 .. %g", L);
   else printf("a_i = 1 + t (a_i,end - 1), a_end = (%g, %g, %g)", aend[0], aend[1], aend[2]);
@@ -103,21 +103,8 @@ int vf_triaxial(int argc, char **argv) {
     }
   }
   /* errors: normwise per row, floored at VF_FLOOR of the path maximum (F = I has sigma = 0) */
-  double smax = 0, wmax = 0, es = 0, ew = 0;
-  if (have_cf) {
-    for (int k = 0; k <= nsteps; k++) {
-      double *r = rows + (size_t)k * NCOL;
-      for (int i = 0; i < 3; i++) smax = fmax(smax, fabs(r[22 + i]));
-      wmax = fmax(wmax, fabs(r[25]));
-    }
-    for (int k = 0; k <= nsteps; k++) {
-      double *r = rows + (size_t)k * NCOL, ref[6] = {r[22], r[23], r[24], 0, 0, 0};
-      r[20] = vf_relerr(r + 11, ref, 6, VF_FLOOR * smax);
-      r[21] = vf_relerr(r + 17, r + 25, 1, VF_FLOOR * wmax);
-      es = fmax(es, r[20]);
-      ew = fmax(ew, r[21]);
-    }
-  }
+  double es = 0, ew = 0;
+  if (have_cf) vf_path_errors(rows, nsteps + 1, NCOL, 11, 22, 3, 17, 25, 20, &es, &ew);
   for (int k = 0; k <= nsteps; k++) {
     double *r = rows + (size_t)k * NCOL;
     printf("%9.5f %10.7f %10.7f %10.7f %10.7f %10.7f %10.7f %10.7f %9.2e %9.2e %9.2e %14.8e %14.8e %14.8e %10.2e %10.2e %10.2e %14.8e %10.2e %10.2e\n",
@@ -127,12 +114,7 @@ int vf_triaxial(int argc, char **argv) {
   int bad = 0;
   bad |= vf_report("gamma (exactly 0 for F = diag, every case), max |gamma|", maxg, 0.0);
   bad |= vf_report("shear stresses (sigma diagonal), max |s_ij| / max |s_ii|", maxoff, 1e-14);
-  if (have_cf) {
-    bad |= vf_report("sigma vs closed form, max rel err", es, tol);
-    bad |= vf_report("energy vs closed form, max rel err", ew, tol);
-  } else {
-    printf("# compare sigma vs closed form: no closed form (%s)\n", vf_closed_why(&m, "tri-axial stretch"));
-  }
+  bad |= vf_report_closed(&m, have_cf, es, ew, tol, "tri-axial stretch");
 
   /* files and plot */
   if (o.dir) {
@@ -143,14 +125,9 @@ int vf_triaxial(int argc, char **argv) {
              "cf_(s11-s22)/a1\n", m.type->name, m.kase->id);
     const char *refs[VF_MAX_REFS];
     char refbase[VF_MAX_REFS][256];
-    int nref = -1;
-    if (vf_write_table(CMD, &o, header, rows, nsteps + 1, NCOL) == 0)
-      nref = vf_copy_refs(CMD, &o, argc, argv, refs, refbase);
-    if (nref < 0) {
-      free(rows);
-      return 2;
-    }
-    FILE *g = vf_open(CMD, &o, "gp", path, sizeof path);
+    int nref = 0;
+    FILE *g = vf_table_and_script(CMD, &o, argc, argv, header, rows, nsteps + 1, NCOL, refs,
+                                  refbase, &nref, path, sizeof path);
     if (!g) {
       free(rows);
       return 2;
