@@ -22,6 +22,18 @@
 #define QSEPARABLE(m) ((m)->type->separable)
 #endif
 
+/* Hessian in r of h(g) for a quotient shear g = r_a / R_pp (g12: a = R12; g23: a = R23):
+ * h'' dg (x) dg + h' d2g with dg = d (d[0] on a, d[1] = -g/R_pp on p) and d2g: (a, p)
+ * -1/R_pp^2, (p, p) 2 g/R_pp^2. */
+static inline void QFN(sep_quotient_hessian)(int a, int p, QS g, QS irp, const QS d[2], QS h1,
+                                             QS h2, QS Hr[36]) {
+  const QS hp = h1 * irp * irp, o = h2 * d[0] * d[1] - hp;
+  Hr[6 * a + a] += h2 * d[0] * d[0];
+  Hr[6 * a + p] += o;
+  Hr[6 * p + a] += o;
+  Hr[6 * p + p] += h2 * d[1] * d[1] + 2.0 * g * hp;
+}
+
 static int QFN(sep_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
                            QS ctau[36]) {
   const qrh_case_shape sh = m->shape;
@@ -75,22 +87,8 @@ static int QFN(sep_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[
         Hr[6 * j + k] = psi * (ir[j] * ir[k]);
       }
   }
-  /* g12, g23: h'' dg (x) dg + h' d2g, d2g12: (R12, R_pp) -1/R_pp^2, (R_pp, R_pp)
-   * 2 g12/R_pp^2 (g23 likewise) */
-  {
-    const QS x12 = s.d2h[0], h12 = s.dh[0] * ir[p] * ir[p];
-    const QS o12 = x12 * d12[0] * d12[1] - h12;
-    Hr[6 * 3 + 3] += x12 * d12[0] * d12[0];
-    Hr[6 * 3 + p] += o12;
-    Hr[6 * p + 3] += o12;
-    Hr[6 * p + p] += x12 * d12[1] * d12[1] + 2.0 * g[0] * h12;
-    const QS x23 = s.d2h[2], h23 = s.dh[2] * ir[q] * ir[q];
-    const QS o23 = x23 * d23[0] * d23[1] - h23;
-    Hr[6 * 5 + 5] += x23 * d23[0] * d23[0];
-    Hr[6 * 5 + q] += o23;
-    Hr[6 * q + 5] += o23;
-    Hr[6 * q + q] += x23 * d23[1] * d23[1] + 2.0 * g[2] * h23;
-  }
+  QFN(sep_quotient_hessian)(3, p, g[0], ir[p], d12, s.dh[0], s.d2h[0], Hr);
+  QFN(sep_quotient_hessian)(5, q, g[2], ir[q], d23, s.dh[2], s.d2h[2], Hr);
   /* g13 = N w: h'' dg (x) dg + h' (d2N w + dN (x) dw + dw (x) dN + N d2w), dw = -w^2 on
    * R_tt, d2w = 2 w^3 */
   {
