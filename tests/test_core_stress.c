@@ -37,6 +37,24 @@ static void setup(qrh_material *m, const qrh_model_type *t, const char *case_id)
     fail_msg("setup %s: %s", t->name, e.msg);
 }
 
+/* Sample case ic of model t, with fixed oblique material axes when ax != 0. */
+static void setup_sample(qrh_material *m, const qrh_model_type *t, int ic, int ax) {
+  setup(m, t, sample_cases[ic]);
+  if (ax) {
+    const double a[3] = {1, 0.4, -0.3}, b[3] = {0.2, 1, 0.5};
+    assert_int_equal(qrh_material_set_axes(m, a, b, NULL), QRH_OK);
+  }
+}
+
+/* c = F^T F (Voigt). */
+static void cauchy_green(const double F[9], double c[6]) {
+  for (int I = 0; I < 6; I++) {
+    double x = 0;
+    for (int k = 0; k < 3; k++) x += F[3 * k + vi[I]] * F[3 * k + vj[I]];
+    c[I] = x;
+  }
+}
+
 static void eval_ok(const qrh_material *m, const double F[9], unsigned want, qrh_point *pt) {
   qrh_error e;
   if (qrh_eval(m, F, want, pt, &e) != QRH_OK) fail_msg("%s: %s", m->type->name, e.msg);
@@ -274,11 +292,7 @@ static void test_eval_C_matches_eval(void **state) {
     for (int t = 0; t < 50; t++) {
       double F[9], c[6];
       qrh_rng_deformation(&rng, 0.8, 1.25, F);
-      for (int I = 0; I < 6; I++) {
-        double s = 0;
-        for (int k = 0; k < 3; k++) s += F[3 * k + vi[I]] * F[3 * k + vj[I]];
-        c[I] = s;
-      }
+      cauchy_green(F, c);
       qrh_point x, y;
       eval_ok(&m, F, QRH_WANT_MATERIAL, &x);
       assert_int_equal(qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
@@ -484,11 +498,7 @@ static void test_eval_cauchy(void **state) {
     for (int ic = 0; ic < NSAMPLE; ic++)
       for (int ax = 0; ax < 2; ax++) {
         qrh_material m;
-        setup(&m, t, sample_cases[ic]);
-        if (ax) {
-          const double a[3] = {1, 0.4, -0.3}, b[3] = {0.2, 1, 0.5};
-          assert_int_equal(qrh_material_set_axes(&m, a, b, NULL), QRH_OK);
-        }
+        setup_sample(&m, t, ic, ax);
         enum { NP = 6 };
         double Fs[NP][9], W[NP], sg[NP][6], dd[NP][36];
         for (int n = 0; n < NP; n++) {
@@ -556,19 +566,11 @@ static void test_eval_pk2(void **state) {
     for (int ic = 0; ic < NSAMPLE; ic++)
       for (int ax = 0; ax < 2; ax++) {
         qrh_material m;
-        setup(&m, t, sample_cases[ic]);
-        if (ax) {
-          const double a[3] = {1, 0.4, -0.3}, b[3] = {0.2, 1, 0.5};
-          assert_int_equal(qrh_material_set_axes(&m, a, b, NULL), QRH_OK);
-        }
+        setup_sample(&m, t, ic, ax);
         for (int n = 0; n < 6; n++) {
           double F[9], c[6];
           qrh_rng_deformation(&rng, 0.6, 1.6, F);
-          for (int I = 0; I < 6; I++) {
-            double x = 0;
-            for (int k = 0; k < 3; k++) x += F[3 * k + vi[I]] * F[3 * k + vj[I]];
-            c[I] = x;
-          }
+          cauchy_green(F, c);
           qrh_point y;
           assert_int_equal(qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
           double S[6], L[36], w, S0[6], w0;
