@@ -32,6 +32,19 @@ static void check(int st, const qrh_point *pt, const qrh_error *e, unsigned want
   }
 }
 
+/* The lean entries (qrh_eval_cauchy, qrh_eval_pk2): W, the stress s[6] and the tangent
+ * t[36] (NULL when not requested) finite on success; a message and zero W and s on error. */
+static void check_lean(int st, const qrh_error *e, double w, const double s[6],
+                       const double *t) {
+  if (st == QRH_OK) {
+    if (!isfinite(w) || !fuzz_finite(s, 6) || (t && !fuzz_finite(t, 36))) abort();
+    return;
+  }
+  if (e->msg[0] == '\0' || w != 0.0) abort();
+  for (int k = 0; k < 6; k++)
+    if (s[k] != 0.0) abort();
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fuzz_in in = {data, size};
   const qrh_model_type *t = qrh_models[fuzz_byte(&in, 0) % (unsigned)qrh_model_count()];
@@ -76,13 +89,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     double w = 1, S[6], L[36];
     memset(&e, 0, sizeof e);
     const int sl = qrh_eval_pk2(&m, cv, &w, S, (want & 4u) ? L : NULL, &e);
-    if (sl == QRH_OK) {
-      if (!isfinite(w) || !fuzz_finite(S, 6) || ((want & 4u) && !fuzz_finite(L, 36))) abort();
-    } else {
-      if (e.msg[0] == '\0' || w != 0.0) abort();
-      for (int k = 0; k < 6; k++)
-        if (S[k] != 0.0) abort();
-    }
+    check_lean(sl, &e, w, S, (want & 4u) ? L : NULL);
   }
   /* the lean entry: same status as qrh_eval (fused route and symmetric rotation are
    * different code), finite on success, zero on error */
@@ -97,13 +104,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       fprintf(stderr, "fuzz_eval: qrh_eval_cauchy status %d, qrh_eval %d\n", sl, sr);
       abort();
     }
-    if (sl == QRH_OK) {
-      if (!isfinite(w) || !fuzz_finite(sg, 6) || ((want & 1u) && !fuzz_finite(dd, 36))) abort();
-    } else {
-      if (e.msg[0] == '\0' || w != 0.0) abort();
-      for (int k = 0; k < 6; k++)
-        if (sg[k] != 0.0) abort();
-    }
+    check_lean(sl, &e, w, sg, (want & 1u) ? dd : NULL);
   }
   int ifail = -1;
   memset(&e, 0, sizeof e);
