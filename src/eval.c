@@ -32,6 +32,15 @@ int qrh_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point 
   return qrhi_eval(m, F, want, out, err);
 }
 
+/* The model in the Q frame (qrhi_eval_qframe) with the error message of an energy that is
+ * undefined at this R. */
+static int model_qframe(const qrh_material *m, const double r[6], double *W, double v[7],
+                        double tau[6], double ctau[36], qrh_error *err) {
+  if (qrhi_eval_qframe(m, r, W, v, tau, ctau) == QRH_OK) return QRH_OK;
+  return qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
+                       m->type->name, r[0] * r[1] * r[2]);
+}
+
 /* Common tail of the lean entries: the overflow guard (z = sum of x * 0 over the outputs:
  * NaN exactly when one of them is not finite), W, and zeroed outputs (a[6], b[36], either
  * may be NULL) on any error. */
@@ -61,9 +70,7 @@ int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double 
   if (st == QRH_OK) st = eval_frame(m, F, Q, Qg, r, err);
   /* 1/J now: the division overlaps the model evaluation instead of following it */
   const double iJ = st == QRH_OK ? 1.0 / (r[0] * r[1] * r[2]) : 0.0;
-  if (st == QRH_OK && qrhi_eval_qframe(m, r, &w, NULL, th, ddsdde ? ch : NULL) != QRH_OK)
-    st = qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
-                       m->type->name, r[0] * r[1] * r[2]);
+  if (st == QRH_OK) st = model_qframe(m, r, &w, NULL, th, ddsdde ? ch : NULL, err);
   if (st == QRH_OK) {
     /* sigma = Qg tau^ Qg^T / J; DDSDDE = M(Qg) ctau M(Qg)^T / J (qrh_eval.h step 4) */
     double t[6];
@@ -114,9 +121,7 @@ int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6
     }
     st = qrh_cholesky(cm, r, err);
   }
-  if (st == QRH_OK && qrhi_eval_qframe(m, r, &w, NULL, th, dSdE ? ch : NULL) != QRH_OK)
-    st = qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
-                       m->type->name, r[0] * r[1] * r[2]);
+  if (st == QRH_OK) st = model_qframe(m, r, &w, NULL, th, dSdE ? ch : NULL, err);
   if (st == QRH_OK) {
     /* S = A (R^-1 tau^ R^-T) A^T; dS/dE = M(A R^-1) (ctau - stress terms) M(A R^-1)^T,
      * the pull-back of the Truesdell tangent (qrh_eval.h step 4), symmetric */
@@ -161,10 +166,8 @@ int qrh_eval_C(const qrh_material *m, const double c[6], unsigned want, qrh_poin
   if (st != QRH_OK) return st;
   const int tang = (want & QRH_WANT_ALL) != 0;
   double W, v[7], th[6], ch[36];
-  st = qrhi_eval_qframe(m, r, &W, v, th, tang ? ch : NULL);
-  if (st != QRH_OK)
-    return qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
-                         m->type->name, v[0]);
+  st = model_qframe(m, r, &W, v, th, tang ? ch : NULL, err);
+  if (st != QRH_OK) return st;
   out->J = v[0];
   for (int k = 0; k < 3; k++) out->lambda[k] = v[1 + k], out->gamma[k] = v[4 + k];
   out->energy = W;
