@@ -193,14 +193,9 @@ int qrh_fit_uniaxial_compressible(const qrh_material *m0, double l, double *P11,
 }
 
 int qrh_fit_small_strain(const qrh_material *m0, double *G0, double *E0, qrh_error *err) {
-  if (!m0 || !m0->type) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_small_strain: NULL material");
-  qrh_material m = *m0;
-  m.has_axes = 0;
-  static const double Id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  qrh_point pt;
-  int st = qrh_eval(&m, Id, QRH_WANT_DDSDDE, &pt, err);
+  double C[36];
+  const int st = qrhi_identity_tangent(m0, C, err);
   if (st != QRH_OK) return st;
-  const double *C = pt.ddsdde;
 #define C_(i, k) C[6 * (i) + (k)]
   /* incompressible uniaxial rate D = diag(1, a, -1 - a) plus a pressure rate; lateral
    * conditions d sigma22 = d sigma33 fix a; E0 = d(sigma11 - sigma22). */

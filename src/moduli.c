@@ -75,8 +75,8 @@ static void finish(qrh_moduli *o) {
     if (fabs(o->mu_shear[k] - o->mu_stretch) > tol) o->isotropic = 0;
 }
 
-/* DDSDDE at F = I in the material frame. */
-static int identity_tangent(const qrh_material *m, double D[36], qrh_error *err) {
+/* DDSDDE at F = I in the material frame (qrh_internal.h). */
+int qrhi_identity_tangent(const qrh_material *m, double D[36], qrh_error *err) {
   if (!m || !m->type)
     return qrh_error_set(err, QRH_ERR_ARG, "material not set up (call qrh_material_init)");
   qrh_material mm = *m;
@@ -93,7 +93,7 @@ int qrh_moduli_from_tangent(const qrh_material *m, qrh_moduli *out, qrh_error *e
   if (!out) return qrh_error_set(err, QRH_ERR_ARG, "qrh_moduli_from_tangent: NULL output");
   memset(out, 0, sizeof *out);
   double D[36];
-  int st = identity_tangent(m, D, err);
+  int st = qrhi_identity_tangent(m, D, err);
   if (st != QRH_OK) return st;
   double s = 0;
   for (int a = 0; a < 3; a++)
@@ -131,7 +131,7 @@ void qrh_moduli_matrix(const qrh_moduli *mod, double D[36]) {
 int qrh_moduli_identity_eigen(const qrh_material *m, double eig[6], qrh_error *err) {
   if (!eig) return qrh_error_set(err, QRH_ERR_ARG, "qrh_moduli_identity_eigen: NULL output");
   double D[36], A[36];
-  int st = identity_tangent(m, D, err);
+  int st = qrhi_identity_tangent(m, D, err);
   if (st != QRH_OK) return st;
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < 6; j++) A[6 * i + j] = 0.5 * (D[6 * i + j] + D[6 * j + i]);

@@ -38,6 +38,9 @@ int qrhi_eval_qframe(const qrh_material *m, const double r[6], double *W, double
 int qrhi_eval_qframe_generic(const qrh_material *m, const double r[6], double *W,
                              double v[7], double tau[6], double ctau[36]);
 
+/* DDSDDE at F = I in the material frame (axes ignored), src/moduli.c. */
+int qrhi_identity_tangent(const qrh_material *m, double D[36], qrh_error *err);
+
 /* Dense helpers. */
 void qrhi_sym_push(const double A[9], double M[36]);
 void qrhi_tangent_rotate(const double M[36], const double t[36], double out[36]);
