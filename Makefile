@@ -24,11 +24,12 @@ ifeq ($(SAN),1)
 endif
 CFLAGS  ?= $(OPT) -g
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -fPIC \
-             -Iinclude -Isrc -Imodels $(SANFLAGS) $(CFLAGS)
+             -Iinclude -Isrc/core -Isrc -Imodels $(SANFLAGS) $(CFLAGS)
 LDLIBS  = -llapack -lblas -lm
 LDFLAGS += $(SANFLAGS)
 
-LIB_SRC  := $(sort $(wildcard src/*.c) $(wildcard models/*.c))
+LIB_SRC  := $(sort $(wildcard src/core/*.c src/abaqus/*.c src/fit/*.c src/driver/*.c) \
+              $(wildcard models/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c) $(wildcard verification/*.c))
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TSUP_SRC := $(sort $(wildcard tests/support/*.c))

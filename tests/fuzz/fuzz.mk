@@ -14,7 +14,7 @@ FUZZ_DIR     := $(B)/fuzz
 FUZZ_NAMES   := umat eval csv cli
 FUZZ_SANF    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS  := -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Wall -Wextra \
-                -Iinclude -Isrc -Imodels -Isrc/cli $(FUZZ_SANF)
+                -Iinclude -Isrc/core -Isrc -Imodels -Isrc/cli $(FUZZ_SANF)
 FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o) $(FUZZ_DIR)/obj/src/cli/cli_common.o
 FUZZ_BINS    := $(FUZZ_NAMES:%=$(FUZZ_DIR)/fuzz_%)
 CHECK_TARGETS += fuzz-regress
