@@ -8,7 +8,7 @@
 # Missing Debian packages (DEB_PACKAGES) are installed by `make deps` when run as root.
 
 VERSION_MAJOR := 0
-VERSION_MINOR := 2
+VERSION_MINOR := 3
 VERSION_PATCH := 0
 VERSION       := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
 
@@ -28,12 +28,15 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -fPIC \
 LDLIBS  = -llapack -lblas -lm
 LDFLAGS += $(SANFLAGS)
 
-LIB_SRC  := $(sort $(wildcard src/core/*.c src/abaqus/*.c src/fit/*.c src/driver/*.c) \
-              $(wildcard models/*.c))
+# models/*.c (but the registry) are model templates, compiled by src/core/model_instance.c
+MODEL_SRC := $(sort $(filter-out models/registry.c,$(wildcard models/*.c)))
+LIB_SRC  := $(sort $(filter-out src/core/model_instance.c,$(wildcard src/core/*.c)) \
+              $(wildcard src/abaqus/*.c src/fit/*.c src/driver/*.c) models/registry.c)
 CLI_SRC  := $(sort $(wildcard src/cli/*.c) $(wildcard verification/*.c))
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TSUP_SRC := $(sort $(wildcard tests/support/*.c))
-LIB_OBJ  := $(LIB_SRC:%.c=$(B)/obj/%.o)
+MODEL_OBJ := $(MODEL_SRC:%.c=$(B)/obj/%.o)
+LIB_OBJ  := $(LIB_SRC:%.c=$(B)/obj/%.o) $(MODEL_OBJ)
 CLI_OBJ  := $(CLI_SRC:%.c=$(B)/obj/%.o)
 TSUP_OBJ := $(TSUP_SRC:%.c=$(B)/obj/%.o)
 TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
@@ -60,6 +63,13 @@ cli: $(CLI)
 $(B)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -MMD -MP -c $< -o $@
+
+# A model file is a scalar template: compiled twice (double, double _Complex) through
+# src/core/model_instance.c (qrhyper/model.h).
+$(MODEL_OBJ): $(B)/obj/models/%.o: models/%.c src/core/model_instance.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -DQRH_MODEL_SOURCE='"$(notdir $<)"' -MMD -MP -MT $@ -c \
+	  src/core/model_instance.c -o $@
 
 $(STATIC): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -109,7 +119,7 @@ deps:
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/include/qrhyper $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
-	install -m 644 include/*.h $(DESTDIR)$(PREFIX)/include/qrhyper/
+	install -m 644 include/qrhyper/qrhyper.h $(DESTDIR)$(PREFIX)/include/qrhyper/
 	install -m 644 $(STATIC) $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 $(SHARED) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf $(notdir $(SHARED)) $(DESTDIR)$(PREFIX)/lib/$(SONAME)

@@ -29,6 +29,7 @@
 #include <time.h>
 
 #include "bench_nh.h"
+#include "qrh_internal.h"
 #include "cli.h"
 
 #define BENCH_MAXV 16
@@ -92,7 +93,8 @@ typedef struct {
   const char *label;
   int baseline;        /* 1: bench_nh_umat */
   int full;            /* 1: qrh_eval (full qrh_point record); 2: qrh_eval_pk2 from
-                        * C = F^T F (the total-Lagrangian UMAT path); 0: qrh_eval_cauchy */
+                        * C = F^T F (the total-Lagrangian UMAT path); 3: the lean entry
+                        * through the generic chain rule; 0: qrh_eval_cauchy */
   qrh_material m;
 } bench_variant;
 
@@ -125,8 +127,11 @@ static double bench_pass(const bench_variant *v, const double *F, int n, int tan
     }
   } else {
     double s[6], d[36] = {0}, w;
+    const int generic = v->full == 3;
     for (int k = 0; k < n; k++) {
-      if (qrh_eval_cauchy(&v->m, F + 9 * k, &w, s, tangent ? d : NULL, NULL)) return -1;
+      if ((generic ? qrhi_eval_cauchy_generic : qrh_eval_cauchy)(&v->m, F + 9 * k, &w, s,
+                                                                tangent ? d : NULL, NULL))
+        return -1;
       acc += s[0] + d[7];
     }
   }
@@ -258,17 +263,10 @@ int cli_bench(int argc, char **argv) {
   rc |= bench_setup(&v[nv++], "(d)  qr-separable I.7 LAPACK QR", "qr-separable", "I.7", 1, 0, sep, 5);
   rc |= bench_setup(&v[nv++], "(d)  qr-separable II.9 LAPACK QR", "qr-separable", "II.9", 1, 0, sep, 5);
   rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1, qrh_eval record", "qr-separable", "I.1", 0, 1, sep, 5);
-  const int i_generic = nv;
-  rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1 generic route", "qr-separable", "I.1", 0, 0, sep, 5);
+  rc |= bench_setup(&v[nv++], "(e)  qr-separable I.1 generic route", "qr-separable", "I.1", 0, 3, sep, 5);
   rc |= bench_setup(&v[nv++], "(e)  qr-neo-hookean II.1, qrh_eval record", "qr-neo-hookean", "II.1", 0, 1, nhp, 2);
   rc |= bench_setup(&v[nv++], "(f)  qr-separable I.1, TL: qrh_eval_pk2", "qr-separable", "I.1", 0, 2, sep, 5);
   rc |= bench_setup(&v[nv++], "(f)  qr-neo-hookean II.1, TL: qrh_eval_pk2", "qr-neo-hookean", "II.1", 0, 2, nhp, 2);
-  /* (e) generic route: the same descriptor without its fused separable form */
-  static qrh_model_type generic;
-  generic = qrh_model_qr_separable;
-  generic.separable = NULL;
-  generic.separable_cx = NULL;
-  v[i_generic].m.type = &generic;
   const int first_c = 3, last_c = 5;
   if (rc) {
     free(F);

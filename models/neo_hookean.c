@@ -1,51 +1,37 @@
 /* neo_hookean.c - classical compressible neo-Hookean, coded from invariants (independent
- * of the QR machinery; its comparator):
- *   W = mu/2 (I1bar - 3) + U(J),  I1bar = J^{-2/3} tr b,  b = F F^T
- *   tau = mu dev(bbar) + J U'(J) 1
- *   Truesdell tangent (Simo & Hughes 1998, uncoupled form), with mubar = mu I1bar / 3:
- *   c = 2 mubar (II - 1/3 1(x)1) - 2/3 (tau_iso (x) 1 + 1 (x) tau_iso)
- *       + J (p + J U'') 1(x)1 - 2 J p II,   p = U'(J)
- *   Jaumann (what the core wants): ctau = c + 1/2 (d_ik t_jl + t_ik d_jl + d_il t_jk + t_il d_jk).
- */
-#ifndef QRH_TEMPLATE_PASS
-#include "model_impl.h"
-#define QRH_TEMPLATE_PASS
-#include "qrh_scalar.h"
-#include "qrh_vol_t.h"
-#include "neo_hookean.c"
-#define QRH_CX
-#include "qrh_scalar.h"
-#include "qrh_vol_t.h"
-#include "neo_hookean.c"
-#undef QRH_CX
-#undef QRH_TEMPLATE_PASS
-
-static const qrh_param_info nh_params[] = {
-    {"mu", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 1.0, "shear modulus"},
-    {"kappa", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 50.0, "bulk modulus (Abaqus D1 = 2/kappa)"},
+ * of the QR machinery; its comparator), RESPONSE route (qrhyper/model.h):
+ *   W_iso = mu/2 (I1bar - 3),  I1bar = J^{-2/3} tr b,  b = F F^T
+ *   tau_iso = mu dev(bbar)
+ *   isochoric Truesdell tangent (Simo & Hughes 1998, uncoupled form), mubar = mu I1bar / 3:
+ *   c_iso = 2 mubar (II - 1/3 1(x)1) - 2/3 (tau_iso (x) 1 + 1 (x) tau_iso)
+ * The core adds U(J) and the Jaumann terms. Small strain: mu. */
+#if QRH_FIRST_PASS
+enum { NH_MU, NH_NPARAM };
+static const qrh_param_info nh_params[NH_NPARAM] = {
+    QRH_PARAM(NH_MU, "mu", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 1.0, "shear modulus"),
 };
-
-const qrh_model_type qrh_model_neo_hookean = {
+QRH_DECLARE_RESPONSE(nh_response);
+static void nh_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
+  (void)t;
+  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = p[NH_MU];
+}
+const qrh_model_type qrhi_model_neo_hookean = {
     .name = "neo-hookean",
     .id = 1,
-    .kind = QRH_KIND_DIRECT,
     .summary = "classical compressible neo-Hookean (invariants)",
-    .energy_text = "W = mu/2 (J^(-2/3) tr(F F^T) - 3) + U(J)",
-    .nparam = 2,
+    .formula = "W = mu/2 (J^(-2/3) tr(F F^T) - 3) + U(J)",
+    .nparam = NH_NPARAM,
     .param = nh_params,
-    .uses_vol = 1,
-    .response = nh_response,
-    .response_cx = QRH_CX_FN(nh_response_cx),
+    .moduli = nh_moduli,
+    QRH_USE_RESPONSE(nh_response),
 };
-#else
+#endif
 
-static int QFN(nh_response)(const QMAT *m, const QS F[9], QS *W, QS tau[6],
-                            QS ctau[36]) {
+static int QFN(nh_response)(const qrh_material *m, const QS *p, const QS F[9], QS J, QS *W,
+                            QS tau[6], QS c[36]) {
+  (void)m;
   static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
-  const QS mu = m->p[0], kappa = m->p[1];
-  QS J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
-         F[2] * (F[3] * F[7] - F[4] * F[6]);
-  if (!(QRE(J) > 0)) return QRH_ERR_DOMAIN;
+  const QS mu = p[NH_MU];
   QS b[6];
   for (int I = 0; I < 6; I++) {
     int i = vi[I], j = vj[I];
@@ -53,31 +39,18 @@ static int QFN(nh_response)(const QMAT *m, const QS F[9], QS *W, QS tau[6],
   }
   const QS j23 = QPOW(J, -2.0 / 3.0);
   const QS i1b = j23 * (b[0] + b[1] + b[2]);
-  QS U, dU, d2U;
-  QFN(qrhi_vol)(m->vol, kappa, J, &U, &dU, &d2U);
-  *W = 0.5 * mu * (i1b - 3.0) + U;
+  *W += 0.5 * mu * (i1b - 3.0);
   QS tiso[6];
   for (int I = 0; I < 6; I++) tiso[I] = mu * (j23 * b[I] - (I < 3 ? i1b / 3.0 : 0.0));
-  for (int I = 0; I < 6; I++) tau[I] = tiso[I] + (I < 3 ? J * dU : 0.0);
-  if (!ctau) return QRH_OK;
+  for (int I = 0; I < 6; I++) tau[I] += tiso[I];
+  if (!c) return QRH_OK;
   const QS mub = mu * i1b / 3.0;
-  QS t[9];
-  for (int I = 0; I < 6; I++) t[3 * vi[I] + vj[I]] = t[3 * vj[I] + vi[I]] = tau[I];
-  for (int I = 0; I < 6; I++) {
-    int i = vi[I], j = vj[I];
+  for (int I = 0; I < 6; I++)
     for (int K = 0; K < 6; K++) {
-      int k = vi[K], l = vj[K];
       double ii = I == K ? (I < 3 ? 1.0 : 0.5) : 0.0; /* symmetric identity II */
       double oo = (I < 3 && K < 3) ? 1.0 : 0.0;       /* 1 (x) 1 */
-      QS c = 2.0 * mub * (ii - oo / 3.0) -
-             2.0 / 3.0 * (tiso[I] * (K < 3) + (I < 3) * tiso[K]) +
-             J * (dU + J * d2U) * oo - 2.0 * J * dU * ii;
-      QS s = (i == k ? t[3 * j + l] : 0) + (j == l ? t[3 * i + k] : 0) +
-             (i == l ? t[3 * j + k] : 0) + (j == k ? t[3 * i + l] : 0);
-      ctau[6 * I + K] = c + 0.5 * s;
+      c[6 * I + K] += 2.0 * mub * (ii - oo / 3.0) -
+                      2.0 / 3.0 * (tiso[I] * (K < 3) + (I < 3) * tiso[K]);
     }
-  }
   return QRH_OK;
 }
-
-#endif

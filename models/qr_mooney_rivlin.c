@@ -1,59 +1,67 @@
 /* qr_mooney_rivlin.c - Mooney-Rivlin written exactly in the QR variables of the
- * material's case (THEORY.md section 4):
- *   W = c10 (sum_ij Rbar_ij^2 - 3) + c01 (sum_ij (Rbar^-1)_ij^2 - 3) + U(J)
+ * material's case (THEORY.md section 4), QR_ENERGY route:
+ *   W_iso = c10 (sum_ij Rbar_ij^2 - 3) + c01 (sum_ij (Rbar^-1)_ij^2 - 3)
  * since I1b = tr(Rbar^T Rbar) and, with det Rbar = 1, I2b = tr(Cbar^-1) = |Rbar^-1|^2.
- * Rbar is rebuilt from (l, g) by the case's inverse map (models/qr_rbar_t.h); its inverse
- * is upper triangular with
+ * Rbar is rebuilt from (l, g) by the inverse of the case's parameter map (THEORY section
+ * 3, src/core/cases_t.h):
+ *   Rbar_ii = l_i,  Rbar12 = g12 l_p,  Rbar23 = g23 l_q,  Rbar13 = g13 l_s + b Rbar12 Rbar23 / l2
+ * (l_p = l1 when the 12 factor stands right of L, else l2; l_q = l2, else l3; l_s = l1,
+ * else l3; b = [12 before 23]). Its inverse is upper triangular with
  *   (Rbar^-1)_ii = 1/l_i,  (Rbar^-1)_12 = -Rbar12/(l1 l2),  (Rbar^-1)_23 = -Rbar23/(l2 l3),
  *   (Rbar^-1)_13 = (Rbar12 Rbar23 - l2 Rbar13)/(l1 l2 l3).
  * Equals the classical mooney-rivlin for every F and every case (tested); derivatives by
- * jets (src/qrh_jet_t.h). Parameters and ranges as mooney-rivlin. */
-#ifndef QRH_TEMPLATE_PASS
-#include "model_impl.h"
-#define QRH_TEMPLATE_PASS
-#include "qrh_scalar.h"
-#include "qrh_vol_t.h"
+ * jets (src/core/qrh_jet_t.h). Small strain: mu = 2 (c10 + c01); ranges as mooney-rivlin. */
 #include "qrh_jet_t.h"
-#include "qr_rbar_t.h"
-#include "qr_mooney_rivlin.c"
-#define QRH_CX
-#include "qrh_scalar.h"
-#include "qrh_vol_t.h"
-#include "qrh_jet_t.h"
-#include "qr_rbar_t.h"
-#include "qr_mooney_rivlin.c"
-#undef QRH_CX
-#undef QRH_TEMPLATE_PASS
 
-static const qrh_param_info qrmr_params[] = {
-    {"c10", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 0.4, "first-invariant coefficient (mu = 2(c10 + c01))"},
-    {"c01", "kPa", 0, QRH_INF, 0, 0.1, "second-invariant coefficient"},
-    {"kappa", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 50.0, "bulk modulus (Abaqus D1 = 2/kappa)"},
+#if QRH_FIRST_PASS
+enum { QRMR_C10, QRMR_C01, QRMR_NPARAM };
+static const qrh_param_info qrmr_params[QRMR_NPARAM] = {
+    QRH_PARAM(QRMR_C10, "c10", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 0.4,
+              "first-invariant coefficient (mu = 2(c10 + c01))"),
+    QRH_PARAM(QRMR_C01, "c01", "kPa", 0, QRH_INF, 0, 0.1, "second-invariant coefficient"),
 };
-
-const qrh_model_type qrh_model_qr_mooney_rivlin = {
+QRH_DECLARE_QR_ENERGY(qrmr_energy);
+static void qrmr_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
+  (void)t;
+  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] =
+      2.0 * (p[QRMR_C10] + p[QRMR_C01]);
+}
+const qrh_model_type qrhi_model_qr_mooney_rivlin = {
     .name = "qr-mooney-rivlin",
     .id = 21,
-    .kind = QRH_KIND_QR,
     .summary = "Mooney-Rivlin written in QR variables (equals mooney-rivlin for every case)",
-    .energy_text = "W = c10 (|Rbar(l, g)|^2 - 3) + c01 (|Rbar(l, g)^-1|^2 - 3) + U(J)",
-    .nparam = 3,
+    .formula = "W = c10 (|Rbar(l, g)|^2 - 3) + c01 (|Rbar(l, g)^-1|^2 - 3) + U(J)",
+    .nparam = QRMR_NPARAM,
     .param = qrmr_params,
-    .uses_vol = 1,
-    .energy = qrmr_energy,
-    .energy_cx = QRH_CX_FN(qrmr_energy_cx),
+    .moduli = qrmr_moduli,
+    QRH_USE_QR_ENERGY(qrmr_energy),
 };
-#else
+#endif
 
-static int QFN(qrmr_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[49]) {
-  const QS c10 = m->p[0], c01 = m->p[1], kappa = m->p[2];
+/* The off-diagonal entries of Rbar (12, 13, 23) as jets of (l, g) (the inverse map). */
+static void QFN(qrmr_offdiag)(qrh_case_shape s, const QFN(qrhi_jet) l[3],
+                              const QFN(qrhi_jet) g[3], QFN(qrhi_jet) out[3]) {
+  const QFN(qrhi_jet) lp = l[s.right[0] ? 0 : 1], lq = l[s.right[2] ? 1 : 2],
+                      ls = l[s.right[1] ? 0 : 2];
+  out[0] = QFN(qrhi_jet_mul)(g[0], lp);
+  out[2] = QFN(qrhi_jet_mul)(g[2], lq);
+  out[1] = QFN(qrhi_jet_mul)(g[1], ls);
+  if (s.b12_23) {
+    QFN(qrhi_jet) t = QFN(qrhi_jet_mul)(QFN(qrhi_jet_mul)(out[0], out[2]), QFN(qrhi_jet_inv)(l[1]));
+    out[1] = QFN(qrhi_jet_add)(out[1], t);
+  }
+}
+
+static int QFN(qrmr_energy)(const qrh_material *m, const QS *p, const QS v[7], QS *W, QS g[7],
+                            QS H[49]) {
+  const QS c10 = p[QRMR_C10], c01 = p[QRMR_C01];
   QFN(qrhi_jet) l[3], gm[3], od[3], il[3];
   for (int k = 0; k < 3; k++) {
     l[k] = QFN(qrhi_jet_var)(v[1 + k], 1 + k);
     gm[k] = QFN(qrhi_jet_var)(v[4 + k], 4 + k);
     il[k] = QFN(qrhi_jet_inv)(l[k]);
   }
-  QFN(qrnh_offdiag)(m->shape, l, gm, od);
+  QFN(qrmr_offdiag)(m->shape, l, gm, od);
   /* first invariant */
   QFN(qrhi_jet) s1 = QFN(qrhi_jet_const)(-3.0);
   for (int k = 0; k < 3; k++) {
@@ -74,14 +82,7 @@ static int QFN(qrmr_energy)(const QMAT *m, const QS v[7], QS *W, QS g[7], QS H[4
   s2 = QFN(qrhi_jet_add)(s2, QFN(qrhi_jet_sq)(n12));
   s2 = QFN(qrhi_jet_add)(s2, QFN(qrhi_jet_sq)(n23));
   s2 = QFN(qrhi_jet_add)(s2, QFN(qrhi_jet_sq)(n13));
-  QFN(qrhi_jet) w = QFN(qrhi_jet_lin)(c10, s1, c01, s2);
-  QS U, dU, d2U;
-  QFN(qrhi_vol)(m->vol, kappa, v[0], &U, &dU, &d2U);
-  w.v += U;
-  w.g[0] += dU;
-  w.h[0] += d2U;
-  QFN(qrhi_jet_out)(w, W, g, H);
+  const QFN(qrhi_jet) w = QFN(qrhi_jet_lin)(c10, s1, c01, s2);
+  QFN(qrhi_jet_add_to)(w, W, g, H); /* onto the volumetric part */
   return QRH_OK;
 }
-
-#endif

@@ -1,27 +1,31 @@
-/* registry.c - every model the library knows, in documentation order. Tests and drivers
- * loop over this array. Stable integer ids (UMAT PROPS(1)): classical 1-19, non-separable
- * QR 20-29, QR-separable 30-49. */
-#include "model_impl.h" /* the descriptors are declared in include/qrh_model.h */
+/* registry.c - every model the library knows, in documentation order: one line each.
+ * Tests, drivers, the CLI and the UMAT loop over this list (qrh_model_at, qrh_model_find,
+ * qrh_model_by_id). Adding a model: one file models/NAME.c defining the descriptor
+ * qrhi_model_NAME (docs/ADDING_A_MODEL.md) and one line below. Stable integer ids
+ * (UMAT PROPS(1)): classical 1-19, QR 20-29, QR-separable 30-49. */
+#include "qrhyper/model.h"
 
+#define QRH_MODELS(X)       \
+  X(neo_hookean)            \
+  X(mooney_rivlin)          \
+  X(yeoh)                   \
+  X(ogden_1)                \
+  X(ogden_2)                \
+  X(ogden_3)                \
+  X(gent)                   \
+  X(demiray)                \
+  X(qr_neo_hookean)         \
+  X(qr_mooney_rivlin)       \
+  X(qr_separable)           \
+  X(qr_separable_2)         \
+  X(qr_separable_3)         \
+  X(qr_separable_poly)      \
+  X(qr_separable_log)       \
+  X(qr_separable_aniso)     \
+  X(qr_separable_poly_aniso) \
+  X(qr_separable_log_poly)
 
-const qrh_model_type *const qrh_models[] = {
-    &qrh_model_neo_hookean,
-    &qrh_model_mooney_rivlin,
-    &qrh_model_yeoh,
-    &qrh_model_ogden_1,
-    &qrh_model_ogden_2,
-    &qrh_model_ogden_3,
-    &qrh_model_gent,
-    &qrh_model_demiray,
-    &qrh_model_qr_neo_hookean,
-    &qrh_model_qr_mooney_rivlin,
-    &qrh_model_qr_separable,
-    &qrh_model_qr_separable_2,
-    &qrh_model_qr_separable_3,
-    &qrh_model_qr_separable_poly,
-    &qrh_model_qr_separable_log,
-    &qrh_model_qr_separable_aniso,
-    &qrh_model_qr_separable_poly_aniso,
-    &qrh_model_qr_separable_log_poly,
-    NULL,
-};
+#define QRH_MODEL_DECLARE(name) extern const qrh_model_type qrhi_model_##name;
+#define QRH_MODEL_ADDRESS(name) &qrhi_model_##name,
+QRH_MODELS(QRH_MODEL_DECLARE)
+const qrh_model_type *const qrhi_registry[] = {QRH_MODELS(QRH_MODEL_ADDRESS) NULL};

@@ -18,11 +18,6 @@
 
 #include "qrh_test.h"
 
-#if defined(__has_include)
-#if __has_include("qrh_umat.h")
-#include "qrh_umat.h"
-#endif
-#endif
 
 static volatile int counting;
 static volatile long n_alloc, n_free;
@@ -120,14 +115,14 @@ static void test_eval_allocates_nothing(void **state) {
   long calls = 0, total_alloc = 0, total_free = 0, nbad = 0;
   const int nmodel = qrh_model_count();
   for (int mi = 0; mi < nmodel; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
+    const qrh_model_type *t = qrh_model_at(mi);
     double p[QRH_MAX_PARAMS];
-    for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+    for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
     for (int ci = 0; ci < 4; ci++)
       for (int variant = 0; variant < 3; variant++) {
         qrh_material m;
         qrh_error e;
-        assert_int_equal(qrh_material_setup(&m, t, qrh_case_find(cases[ci]), p, t->nparam, &e),
+        assert_int_equal(qrh_material_setup(&m, t, qrh_case_find(cases[ci]), p, qrh_model_nparam(t), &e),
                          QRH_OK);
         if (variant == 1) assert_int_equal(qrh_material_set_qr_method(&m, QRH_QR_LAPACK, &e), QRH_OK);
         if (variant == 2) {
@@ -148,7 +143,7 @@ static void test_eval_allocates_nothing(void **state) {
         (void)qrh_eval(&m, Fbad, QRH_WANT_ALL, &pt, &e);
         calls++;
         for (int k = 0; k < 8; k++) {
-          if (qrh_eval_C(&m, C[k], QRH_WANT_ALL, &pt, &e) != QRH_OK) nbad++;
+          if (qrhi_eval_C(&m, C[k], QRH_WANT_ALL, &pt, &e) != QRH_OK) nbad++;
           calls++;
         }
         int ifail;
@@ -210,9 +205,9 @@ static void test_umat_allocates_nothing(void **state) {
   const qrh_model_type *t = qrh_model_find("qr-separable");
   assert_non_null(t);
   double p[QRH_MAX_PARAMS];
-  for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+  for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
   qrh_material m;
-  assert_int_equal(qrh_material_setup(&m, t, qrh_case_find("II.9"), p, t->nparam, NULL), QRH_OK);
+  assert_int_equal(qrh_material_setup(&m, t, qrh_case_find("II.9"), p, qrh_model_nparam(t), NULL), QRH_OK);
   double props[64];
   int nprops = 0;
   assert_int_equal(qrh_umat_props_encode(&m, QRH_UMAT_AUTO, props, 64, &nprops, NULL), QRH_OK);

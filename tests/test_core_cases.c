@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "qrh_test.h"
-#include "qrh_cx.h"
+#include "qrh_internal.h"
 
 /* Independent re-derivation of the table from THEORY's numbering rules. */
 static void test_numbering_rules(void **state) {
@@ -68,9 +68,9 @@ static void test_reconstruction(void **state) {
     qrh_distortion(r, &J, rbar, NULL);
     const double full[9] = {rbar[0], rbar[3], rbar[4], 0, rbar[1], rbar[5], 0, 0, rbar[2]};
     for (int k = 0; k < QRH_NCASES; k++) {
-      const qrh_case *c = &qrh_case_table[k];
+      const qrh_case *c = qrh_case_at(k);
       double v[7], rb[9];
-      qrh_case_params(qrh_case_shape_of(c), r, v, NULL, NULL);
+      qrhi_case_params(qrhi_case_shape_of(c), r, v, NULL, NULL);
       qrh_assert_close(v[0], J, 4 * DBL_EPSILON, 0, "J of %s", c->id);
       qrh_case_distortion(c, v + 1, v + 4, rb);
       for (int q = 0; q < 9; q++) worst = fmax(worst, fabs(rb[q] - full[q]));
@@ -89,21 +89,21 @@ static void test_coincidence_classes(void **state) {
   for (int t = 0; t < 3; t++) {
     random_r(&rng, r[t]);
     for (int k = 0; k < QRH_NCASES; k++)
-      qrh_case_params(qrh_case_shape_of(&qrh_case_table[k]), r[t], v[t][k], NULL, NULL);
+      qrhi_case_params(qrhi_case_shape_of(qrh_case_at(k)), r[t], v[t][k], NULL, NULL);
   }
   int nrep = 0;
   for (int a = 0; a < QRH_NCASES; a++) {
-    const qrh_case *ca = &qrh_case_table[a];
+    const qrh_case *ca = qrh_case_at(a);
     if (qrh_case_class(ca) == ca) nrep++;
-    assert_true(qrh_case_class(ca) >= &qrh_case_table[12]); /* a family-II representative */
+    assert_true(qrh_case_class(ca) >= qrh_case_at(12)); /* a family-II representative */
     for (int b = 0; b < QRH_NCASES; b++) {
       int same = 1;
       for (int t = 0; t < 3; t++)
         for (int q = 4; q < 7; q++)
           if (fabs(v[t][a][q] - v[t][b][q]) > 1e-12 * (1 + fabs(v[t][b][q]))) same = 0;
-      int cls = qrh_case_class(ca) == qrh_case_class(&qrh_case_table[b]);
+      int cls = qrh_case_class(ca) == qrh_case_class(qrh_case_at(b));
       if (same != cls)
-        fail_msg("cases %s and %s: parameters %s but classes %s", ca->id, qrh_case_table[b].id,
+        fail_msg("cases %s and %s: parameters %s but classes %s", ca->id, qrh_case_at(b)->id,
                  same ? "equal" : "differ", cls ? "equal" : "differ");
     }
   }
@@ -111,8 +111,8 @@ static void test_coincidence_classes(void **state) {
   const char *same[] = {"I.1", "I.8", "II.1", "II.2", "II.3"};
   for (int k = 0; k < 5; k++) assert_string_equal(qrh_case_class(qrh_case_find(same[k]))->id, "II.1");
   for (int k = 0; k < QRH_NCASES; k++)
-    if (strcmp(qrh_case_table[k].id, "II.9") != 0)
-      assert_ptr_not_equal(qrh_case_class(&qrh_case_table[k]), qrh_case_find("II.9"));
+    if (strcmp(qrh_case_at(k)->id, "II.9") != 0)
+      assert_ptr_not_equal(qrh_case_class(qrh_case_at(k)), qrh_case_find("II.9"));
 }
 
 /* Tri-axial stretch: gamma = 0 in every case; F = I + k e1(x)e2: lambda = 1, g12 = k,
@@ -129,18 +129,18 @@ static void test_theory_examples(void **state) {
   qrh_qr(F3, 0, NULL, r3, NULL);
   int nleft = 0, nright = 0;
   for (int c = 0; c < QRH_NCASES; c++) {
-    qrh_case_shape s = qrh_case_shape_of(&qrh_case_table[c]);
+    qrh_case_shape s = qrhi_case_shape_of(qrh_case_at(c));
     double v[7];
-    qrh_case_params(s, r1, v, NULL, NULL);
+    qrhi_case_params(s, r1, v, NULL, NULL);
     for (int q = 4; q < 7; q++) assert_true(v[q] == 0.0);
     qrh_assert_close(v[1], 1.3 / cbrt(1.3 * 0.8 * 1.1), 2 * DBL_EPSILON, 0, "l1 tri-axial");
-    qrh_case_params(s, r2, v, NULL, NULL);
+    qrhi_case_params(s, r2, v, NULL, NULL);
     for (int q = 1; q < 4; q++) qrh_assert_close(v[q], 1.0, 2 * DBL_EPSILON, 0, "l shear");
     qrh_assert_close(v[4], k, 2 * DBL_EPSILON, 0, "g12 shear");
     assert_true(v[5] == 0.0 && v[6] == 0.0);
-    qrh_case_params(s, r3, v, NULL, NULL);
+    qrhi_case_params(s, r3, v, NULL, NULL);
     double expect = s.right[0] ? k / (1 + k * k) : k;
-    qrh_assert_close(v[4], expect, 4 * DBL_EPSILON, 0, "g12 reversed shear, %s", qrh_case_table[c].id);
+    qrh_assert_close(v[4], expect, 4 * DBL_EPSILON, 0, "g12 reversed shear, %s", qrh_case_at(c)->id);
     if (s.right[0]) nright++; else nleft++;
   }
   assert_true(nleft > 0 && nright > 0);
@@ -156,9 +156,9 @@ static void test_param_derivatives(void **state) {
     double r[6];
     random_r(&rng, r);
     for (int c = 0; c < QRH_NCASES; c++) {
-      qrh_case_shape s = qrh_case_shape_of(&qrh_case_table[c]);
+      qrh_case_shape s = qrhi_case_shape_of(qrh_case_at(c));
       double v[7], dv[42], d2v[252];
-      qrh_case_params(s, r, v, dv, d2v);
+      qrhi_case_params(s, r, v, dv, d2v);
       double n1 = qrh_max_abs(dv, 42), n2 = qrh_max_abs(d2v, 252);
       for (int a = 0; a < 6; a++) {
         const double h = 1e-5 * (fabs(r[a]) + 1);
@@ -167,8 +167,8 @@ static void test_param_derivatives(void **state) {
         memcpy(rm, r, sizeof rm);
         rp[a] += h;
         rm[a] -= h;
-        qrh_case_params(s, rp, vp, dvp, NULL);
-        qrh_case_params(s, rm, vm, dvm, NULL);
+        qrhi_case_params(s, rp, vp, dvp, NULL);
+        qrhi_case_params(s, rm, vm, dvm, NULL);
         for (int k = 0; k < 7; k++) {
           double fd = (vp[k] - vm[k]) / (2 * h);
           worst_fd1 = fmax(worst_fd1, fabs(fd - dv[6 * k + a]) / n1);

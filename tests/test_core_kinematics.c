@@ -23,7 +23,7 @@ static void qr_quality(const double F[9], const double Q[9], const double r[6], 
       o = fmax(o, fabs(s - (i == j)));
       e = fmax(e, fabs(t - F[3 * i + j]));
     }
-  o = fmax(o, fabs(qrh_det3(Q) - 1.0));
+  o = fmax(o, fabs(qrhi_det3(Q) - 1.0));
   *orth = o;
   *recon = e;
 }
@@ -81,7 +81,7 @@ static void test_qr_vs_lapack_ill_conditioned(void **state) {
           for (int q = 0; q < 3; q++) s += Q0[3 * i + q] * G[3 * q + j];
           F[3 * i + j] = s;
         }
-      if (qrh_det3(F) <= 0) continue;
+      if (qrhi_det3(F) <= 0) continue;
     }
     double Q[9], r[6], Ql[9], rl[6], o, e;
     assert_int_equal(qrh_qr(F, QRH_QR_GRAM_SCHMIDT, Q, r, NULL), QRH_OK);
@@ -143,7 +143,7 @@ static void test_cholesky_matches_qr(void **state) {
       c[I] = s;
     }
     assert_int_equal(qrh_qr(F, QRH_QR_GRAM_SCHMIDT, NULL, r, NULL), QRH_OK);
-    assert_int_equal(qrh_cholesky(c, rc, NULL), QRH_OK);
+    assert_int_equal(qrhi_cholesky(c, rc, NULL), QRH_OK);
     for (int k = 0; k < 6; k++) worst = fmax(worst, fabs(r[k] - rc[k]) / fro(F, 9));
   }
   qrh_report_max("cholesky_vs_qr_rel_F", worst, 1e-12);
@@ -178,9 +178,9 @@ static void test_qr_errors(void **state) {
   }
   assert_int_equal(qrh_qr(Fneg, 7, Q, r, &e), QRH_ERR_ARG);
   double cbad[6] = {1, 1, 1, 2, 0, 0}, cnan[6] = {1, 1, NAN, 0, 0, 0};
-  assert_int_equal(qrh_cholesky(cbad, r, &e), QRH_ERR_DOMAIN);
+  assert_int_equal(qrhi_cholesky(cbad, r, &e), QRH_ERR_DOMAIN);
   assert_non_null(strstr(e.msg, "positive definite"));
-  assert_int_equal(qrh_cholesky(cnan, r, &e), QRH_ERR_NONFINITE);
+  assert_int_equal(qrhi_cholesky(cnan, r, &e), QRH_ERR_NONFINITE);
 }
 
 int main(void) {

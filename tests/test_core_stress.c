@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "qrh_test.h"
-#include "qrh_cx.h"
+#include "qrh_internal.h"
 #include "qrh_internal.h"
 
 static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
@@ -17,7 +17,7 @@ static const char *const sample_cases[] = {"II.1", "I.2", "I.7", "II.9", "II.16"
 #define NSAMPLE ((int)(sizeof sample_cases / sizeof sample_cases[0]))
 
 static void inv3(const double a[9], double b[9]) {
-  double d = qrh_det3(a);
+  double d = qrhi_det3(a);
   b[0] = (a[4] * a[8] - a[5] * a[7]) / d;
   b[1] = (a[2] * a[7] - a[1] * a[8]) / d;
   b[2] = (a[1] * a[5] - a[2] * a[4]) / d;
@@ -31,10 +31,10 @@ static void inv3(const double a[9], double b[9]) {
 
 static void setup(qrh_material *m, const qrh_model_type *t, const char *case_id) {
   double p[QRH_MAX_PARAMS];
-  for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+  for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
   qrh_error e;
-  if (qrh_material_setup(m, t, qrh_case_find(case_id), p, t->nparam, &e) != QRH_OK)
-    fail_msg("setup %s: %s", t->name, e.msg);
+  if (qrh_material_setup(m, t, qrh_case_find(case_id), p, qrh_model_nparam(t), &e) != QRH_OK)
+    fail_msg("setup %s: %s", qrh_model_name(t), e.msg);
 }
 
 /* Sample case ic of model t, with fixed oblique material axes when ax != 0. */
@@ -57,7 +57,7 @@ static void cauchy_green(const double F[9], double c[6]) {
 
 static void eval_ok(const qrh_material *m, const double F[9], unsigned want, qrh_point *pt) {
   qrh_error e;
-  if (qrh_eval(m, F, want, pt, &e) != QRH_OK) fail_msg("%s: %s", m->type->name, e.msg);
+  if (qrh_eval(m, F, want, pt, &e) != QRH_OK) fail_msg("%s: %s", qrh_model_name(m->type), e.msg);
 }
 
 /* QR-route neo-Hookean equals the invariant neo-Hookean for 1000 random F, all 36 cases,
@@ -71,7 +71,7 @@ static void test_qr_neo_hookean_equals_classical(void **state) {
   for (int t = 0; t < 1000; t++) {
     qrh_material a, b;
     assert_int_equal(qrh_material_init(&a, "neo-hookean", NULL, p, 2, NULL), QRH_OK);
-    assert_int_equal(qrh_material_init(&b, "qr-neo-hookean", qrh_case_table[t % QRH_NCASES].id, p, 2, NULL), QRH_OK);
+    assert_int_equal(qrh_material_init(&b, "qr-neo-hookean", qrh_case_at(t % QRH_NCASES)->id, p, 2, NULL), QRH_OK);
     qrh_material_set_vol(&a, t % QRH_NVOL, NULL);
     qrh_material_set_vol(&b, t % QRH_NVOL, NULL);
     double F[9];
@@ -103,10 +103,10 @@ static void test_closed_forms(void **state) {
   double worst = 0;
   for (int t = 0; t < 200; t++) {
     qrh_material m;
-    assert_int_equal(qrh_material_init(&m, t % 2 ? "qr-neo-hookean" : "neo-hookean", qrh_case_table[t % 36].id, p, 2, NULL), QRH_OK);
+    assert_int_equal(qrh_material_init(&m, t % 2 ? "qr-neo-hookean" : "neo-hookean", qrh_case_at(t % 36)->id, p, 2, NULL), QRH_OK);
     double F[9], b[6], tau[6];
     qrh_rng_deformation(&rng, 0.5, 2.0, F);
-    double J = qrh_det3(F), j23 = pow(J, -2.0 / 3.0);
+    double J = qrhi_det3(F), j23 = pow(J, -2.0 / 3.0);
     for (int I = 0; I < 6; I++) {
       double s = 0;
       for (int k = 0; k < 3; k++) s += F[3 * vi[I] + k] * F[3 * vj[I] + k];
@@ -124,7 +124,7 @@ static void test_closed_forms(void **state) {
   double worst_t = 0, worst_s = 0;
   for (int c = 0; c < QRH_NCASES; c++) {
     qrh_material m;
-    assert_int_equal(qrh_material_init(&m, "qr-separable", qrh_case_table[c].id, ps, 5, NULL), QRH_OK);
+    assert_int_equal(qrh_material_init(&m, "qr-separable", qrh_case_at(c)->id, ps, 5, NULL), QRH_OK);
     const double a[3] = {1.3, 0.85, 1.05};
     double F[9] = {a[0], 0, 0, 0, a[1], 0, 0, 0, a[2]}, J = a[0] * a[1] * a[2], l[3], sl = 0;
     for (int i = 0; i < 3; i++) l[i] = a[i] / cbrt(J), sl += pow(l[i], ps[1]);
@@ -139,7 +139,7 @@ static void test_closed_forms(void **state) {
     double Fs[9] = {1, g, 0, 0, 1, 0, 0, 0, 1};
     eval_ok(&m, Fs, 0, &x);
     double s12 = ps[2] * g * exp(ps[3] * g * g);
-    qrh_assert_close(x.cauchy[QRH_12], s12, 1e-14, 0, "qr-separable shear sigma12, %s", qrh_case_table[c].id);
+    qrh_assert_close(x.cauchy[QRH_12], s12, 1e-14, 0, "qr-separable shear sigma12, %s", qrh_case_at(c)->id);
     worst_s = fmax(worst_s, fabs(x.cauchy[QRH_12] - s12) / s12);
   }
   qrh_report("qr_separable_triaxial_closed_form", worst_t);
@@ -170,20 +170,20 @@ static void pk1(const double F[9], const double tau[6], double P[9]) {
 static void test_every_model_derivatives(void **state) {
   (void)state;
   qrh_rng rng = {1001};
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
-    int ncase = t->kind == QRH_KIND_QR ? NSAMPLE : 1;
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
+    int ncase = qrh_model_uses_case(t) ? NSAMPLE : 1;
     double w_fd = 0, w_pt = 0, w_sym = 0, w_cs = 0, w_cst = 0, w_csl = 0, w_push = 0, w_zero = 0;
     for (int c = 0; c < ncase; c++) {
       qrh_material m;
       setup(&m, t, sample_cases[c]);
-      qrhi_material_cx mc;
-      qrhi_material_cx_from(&m, NULL, &mc);
+      qrh_cx mc[QRH_MAX_PARAMS];
+      qrh_test_cx_params(&m, NULL, mc);
       const double I9[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
       qrh_point x0;
       eval_ok(&m, I9, 0, &x0);
       double sc = 0;
-      for (int k = 0; k < t->nparam; k++) sc = fmax(sc, fabs(t->param[k].example));
+      for (int k = 0; k < qrh_model_nparam(t); k++) sc = fmax(sc, fabs(qrh_model_param(t, k)->example));
       w_zero = fmax(w_zero, qrh_max_abs(x0.cauchy, 6) / sc);
       for (int trial = 0; trial < 4; trial++) {
         double F[9];
@@ -207,7 +207,7 @@ static void test_every_model_derivatives(void **state) {
           qrh_cx Fc[9];
           for (int q = 0; q < 9; q++) Fc[q] = F[q] + (q == a ? 1e-30 * _Complex_I : 0);
           qrhi_point_cx y;
-          assert_int_equal(qrhi_eval_cx(&mc, Fc, 0, &y, NULL), QRH_OK);
+          assert_int_equal(qrhi_eval_cx(&m, mc, Fc, 0, &y, NULL), QRH_OK);
           w_cs = fmax(w_cs, fabs(cimag(y.energy) / 1e-30 - P[a]) / nP);
         }
         for (int K = 0; K < 6; K++) { /* perturbation tangent, F_eps = F + eps/2 (e_k e_l + e_l e_k) F */
@@ -228,7 +228,7 @@ static void test_every_model_derivatives(void **state) {
           eval_ok(&m, Fp, 0, &yp);
           eval_ok(&m, Fm, 0, &ym);
           qrhi_point_cx y;
-          assert_int_equal(qrhi_eval_cx(&mc, Fc, 0, &y, NULL), QRH_OK);
+          assert_int_equal(qrhi_eval_cx(&m, mc, Fc, 0, &y, NULL), QRH_OK);
           for (int I = 0; I < 6; I++) {
             double fd = (yp.tau[I] - ym.tau[I]) / (2 * eps * x.J);
             w_pt = fmax(w_pt, fabs(fd - x.ddsdde[6 * I + K]) / nD);
@@ -249,7 +249,7 @@ static void test_every_model_derivatives(void **state) {
         qrh_cx Fc[9];
         for (int q = 0; q < 9; q++) Fc[q] = F[q] + 1e-30 * dF[q] * _Complex_I;
         qrhi_point_cx y;
-        assert_int_equal(qrhi_eval_cx(&mc, Fc, 0, &y, NULL), QRH_OK);
+        assert_int_equal(qrhi_eval_cx(&m, mc, Fc, 0, &y, NULL), QRH_OK);
         double nL = qrh_max_abs(x.material, 36);
         for (int I = 0; I < 6; I++) {
           double s = 0;
@@ -257,7 +257,7 @@ static void test_every_model_derivatives(void **state) {
           w_csl = fmax(w_csl, fabs(cimag(y.pk2[I]) / 1e-30 - s) / (nL * qrh_max_abs(dE, 6)));
         }
         double MF[36], c[36];
-        qrh_sym_push_matrix(F, MF);
+        qrhi_sym_push(F, MF);
         for (int I = 0; I < 6; I++)
           for (int K = 0; K < 6; K++) {
             double s = 0;
@@ -275,27 +275,27 @@ static void test_every_model_derivatives(void **state) {
         {"ddsdde_vs_complex_step", w_cst, 1e-11},    {"material_vs_complex_step", w_csl, 1e-11},
         {"spatial_vs_push_forward", w_push, 1e-12},  {"stress_at_identity", w_zero, 1e-13}};
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
-      snprintf(name, sizeof name, "%s_%s", t->name, rows[k].what);
+      snprintf(name, sizeof name, "%s_%s", qrh_model_name(t), rows[k].what);
       qrh_report_max(name, rows[k].value, rows[k].tol);
     }
   }
 }
 
-/* Total-Lagrangian route: qrh_eval_C(C = F^T F) gives the same S and dS/dE as qrh_eval(F). */
+/* Total-Lagrangian route: qrhi_eval_C(C = F^T F) gives the same S and dS/dE as qrh_eval(F). */
 static void test_eval_C_matches_eval(void **state) {
   (void)state;
   qrh_rng rng = {77};
   double worst_s = 0, worst_l = 0;
-  for (int mi = 0; qrh_models[mi]; mi++) {
+  for (int mi = 0; qrh_model_at(mi); mi++) {
     qrh_material m;
-    setup(&m, qrh_models[mi], "II.9");
+    setup(&m, qrh_model_at(mi), "II.9");
     for (int t = 0; t < 50; t++) {
       double F[9], c[6];
       qrh_rng_deformation(&rng, 0.8, 1.25, F);
       cauchy_green(F, c);
       qrh_point x, y;
       eval_ok(&m, F, QRH_WANT_MATERIAL, &x);
-      assert_int_equal(qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
+      assert_int_equal(qrhi_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
       worst_s = fmax(worst_s, qrh_assert_close_array(y.pk2, x.pk2, 6, 0, 1e-12, "pk2 from C"));
       worst_l = fmax(worst_l, qrh_assert_close_array(y.material, x.material, 36, 0, 1e-12, "material from C"));
       qrh_assert_close(y.energy, x.energy, 1e-12, 1e-14, "energy from C");
@@ -315,7 +315,7 @@ static void test_axes_objectivity_lapack(void **state) {
   double worst_ax = 0, worst_obj = 0, worst_lap = 0;
   for (int t = 0; t < 100; t++) {
     qrh_material m0, ma, ml;
-    const char *cid = qrh_case_table[t % 36].id;
+    const char *cid = qrh_case_at(t % 36)->id;
     assert_int_equal(qrh_material_init(&m0, "qr-separable", cid, ps, 5, NULL), QRH_OK);
     ma = m0;
     ml = m0;
@@ -334,7 +334,7 @@ static void test_axes_objectivity_lapack(void **state) {
     eval_ok(&ma, F, QRH_WANT_ALL, &xa);
     eval_ok(&m0, Fm, QRH_WANT_ALL, &xm);
     double MA[36], s[6], D[36];
-    qrh_sym_push_matrix(A, MA);
+    qrhi_sym_push(A, MA);
     for (int I = 0; I < 6; I++) {
       s[I] = 0;
       for (int K = 0; K < 6; K++) s[I] += MA[6 * I + K] * xm.cauchy[K];
@@ -354,7 +354,7 @@ static void test_axes_objectivity_lapack(void **state) {
     eval_ok(&m0, F, QRH_WANT_DDSDDE, &x0);
     qrh_point xq;
     eval_ok(&m0, QF, QRH_WANT_DDSDDE, &xq);
-    qrh_sym_push_matrix(Q0, MQ);
+    qrhi_sym_push(Q0, MQ);
     for (int I = 0; I < 6; I++) {
       s[I] = 0;
       for (int K = 0; K < 6; K++) s[I] += MQ[6 * I + K] * x0.cauchy[K];
@@ -428,10 +428,13 @@ static void test_errors(void **state) {
   assert_string_equal(qrh_status_string(QRH_ERR_DOMAIN), "domain error");
 }
 
-/* The fused separable route (src/separable_t.h) and the direct form W(R) against the
- * generic chain rule, in the Q frame, for every model that has one: all 36 cases, all three U(J), random R from
- * stretches in [0.5, 2] and from F near I. Bound: 1e-12 relative to the largest entry
- * (two independent codings; the stretch exponent amplifies round-off in ln l). */
+/* The fused separable route (src/core/separable_t.h) against the generic chain rule with
+ * the gradient and Hessian in v derived from the same terms, in the Q frame, for every
+ * QR_SEPARABLE model; and the direct form W(R) of qr-neo-hookean (QR_DIRECT) against the
+ * same energy through the generic chain rule (qr-mooney-rivlin at c10 = mu/2, c01 = 0,
+ * QR_ENERGY): all 36 cases, all three U(J), random R from stretches in [0.5, 2] and from
+ * F near I. Bound: 1e-12 relative to the largest entry (independent codings; the stretch
+ * exponent amplifies round-off in ln l). */
 static double qrh_max_abs_diff(const double *a, const double *b, int n) {
   double d = 0;
   for (int k = 0; k < n; k++) d = fmax(d, fabs(a[k] - b[k]));
@@ -443,16 +446,23 @@ static void test_fused_vs_generic(void **state) {
   qrh_rng rng = {4242};
   double ws = 0, wt = 0, ww = 0, wn = 0;
   int nmod = 0;
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
-    if (!t->separable && !t->energy_r) continue;
-    assert_non_null(t->separable ? t->separable_cx : t->energy_r_cx);
+  const qrh_model_type *qrnh = qrh_model_find("qr-neo-hookean"), *qrmr = qrh_model_find("qr-mooney-rivlin");
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
+    if (t->route != QRH_ROUTE_QR_SEPARABLE && t != qrnh) continue;
+    assert_true(qrhi_model_has_cx(t));
     nmod++;
     for (int ic = 0; ic < QRH_NCASES; ic++)
       for (int vol = 0; vol < QRH_NVOL; vol++) {
-        qrh_material m;
-        setup(&m, t, qrh_case_table[ic].id);
-        if (t->uses_vol) assert_int_equal(qrh_material_set_vol(&m, vol, NULL), QRH_OK);
+        qrh_material m, mg;
+        setup(&m, t, qrh_case_at(ic)->id);
+        assert_int_equal(qrh_material_set_vol(&m, vol, NULL), QRH_OK);
+        mg = m;
+        if (t == qrnh) { /* the reference: qr-mooney-rivlin (c10 = mu/2, c01 = 0, kappa) */
+          const double pr[3] = {0.5 * m.p[0], 0.0, m.p[1]};
+          assert_int_equal(qrh_material_setup(&mg, qrmr, m.kase, pr, 3, NULL), QRH_OK);
+          assert_int_equal(qrh_material_set_vol(&mg, vol, NULL), QRH_OK);
+        }
         for (int n = 0; n < 8; n++) {
           double F[9], Q[9], r[6];
           if (n < 6) {
@@ -462,24 +472,24 @@ static void test_fused_vs_generic(void **state) {
           }
           assert_int_equal(qrh_qr(F, QRH_QR_GRAM_SCHMIDT, Q, r, NULL), QRH_OK);
           double Wa, Wb, va[7], vb[7], ta[6], tb[6], ca[36], cb[36];
-          assert_int_equal(qrhi_eval_qframe(&m, r, &Wa, va, ta, ca), QRH_OK);
-          assert_int_equal(qrhi_eval_qframe_generic(&m, r, &Wb, vb, tb, cb), QRH_OK);
-          /* near I the generic route carries round-off eps x modulus (it forms
-           * l^alpha = 1 + (l^alpha - 1)); the fused one does not: allow 4 eps |ctau| */
+          assert_int_equal(qrhi_eval_qframe(&m, m.p, r, &Wa, va, ta, ca), QRH_OK);
+          assert_int_equal(qrhi_eval_qframe_generic(&mg, mg.p, r, &Wb, vb, tb, cb), QRH_OK);
+          /* near I the generic route carries round-off eps x modulus; the fused one does
+           * not: allow 4 eps |ctau| */
           const double atol = 1e-12 * qrh_max_abs(tb, 6) + 4 * DBL_EPSILON * qrh_max_abs(cb, 36);
-          for (int k = 0; k < 6; k++) qrh_assert_close(ta[k], tb[k], 0, atol, "%s fused tau", t->name);
+          for (int k = 0; k < 6; k++) qrh_assert_close(ta[k], tb[k], 0, atol, "%s fused tau", qrh_model_name(t));
           if (n < 6)
             ws = fmax(ws, qrh_max_abs_diff(ta, tb, 6) / qrh_max_abs(tb, 6));
           else
             wn = fmax(wn, qrh_max_abs_diff(ta, tb, 6) / (DBL_EPSILON * qrh_max_abs(cb, 36)));
-          wt = fmax(wt, qrh_assert_close_array(ca, cb, 36, 0, 1e-12, t->name));
-          qrh_assert_close(Wa, Wb, 1e-12, atol, "%s fused W", t->name);
+          wt = fmax(wt, qrh_assert_close_array(ca, cb, 36, 0, 1e-12, qrh_model_name(t)));
+          qrh_assert_close(Wa, Wb, 1e-12, atol, "%s fused W", qrh_model_name(t));
           if (n < 6) ww = fmax(ww, fabs(Wa - Wb) / fabs(Wb));
           for (int k = 0; k < 7; k++) qrh_assert_close(va[k], vb[k], 4 * DBL_EPSILON, 8 * DBL_EPSILON, "v");
         }
       }
   }
-  assert_int_equal(nmod, 9); /* the qr-separable family and qr-neo-hookean (direct W(R)) */
+  assert_true(nmod >= 9); /* the 8 QR-separable models and qr-neo-hookean (direct W(R)) */
   qrh_report_max("fused_vs_generic.tau", ws, 1e-12);
   qrh_report_max("fused_vs_generic.tau_near_I_in_eps_modulus", wn, 4);
   qrh_report_max("fused_vs_generic.ctau", wt, 1e-12);
@@ -493,8 +503,8 @@ static void test_eval_cauchy(void **state) {
   (void)state;
   qrh_rng rng = {99};
   double wsig = 0, wdd = 0;
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
     for (int ic = 0; ic < NSAMPLE; ic++)
       for (int ax = 0; ax < 2; ax++) {
         qrh_material m;
@@ -507,8 +517,8 @@ static void test_eval_cauchy(void **state) {
           eval_ok(&m, Fs[n], QRH_WANT_DDSDDE, &x);
           double s[6], d[36], w, s0[6], w0;
           assert_int_equal(qrh_eval_cauchy(&m, Fs[n], &w, s, d, NULL), QRH_OK);
-          wsig = fmax(wsig, qrh_assert_close_array(s, x.cauchy, 6, 0, 1e-13, t->name));
-          wdd = fmax(wdd, qrh_assert_close_array(d, x.ddsdde, 36, 0, 1e-13, t->name));
+          wsig = fmax(wsig, qrh_assert_close_array(s, x.cauchy, 6, 0, 1e-13, qrh_model_name(t)));
+          wdd = fmax(wdd, qrh_assert_close_array(d, x.ddsdde, 36, 0, 1e-13, qrh_model_name(t)));
           qrh_assert_close(w, x.energy, 1e-13, 1e-13 * qrh_max_abs(x.tau, 6), "energy");
           assert_int_equal(qrh_eval_cauchy(&m, Fs[n], &w0, s0, NULL, NULL), QRH_OK);
           assert_memory_equal(s0, s, sizeof s);
@@ -530,7 +540,7 @@ static void test_eval_cauchy(void **state) {
   qrh_report_max("eval_cauchy_vs_eval.ddsdde", wdd, 1e-13);
   /* errors: outputs zeroed, message names the cause */
   qrh_material m;
-  setup(&m, &qrh_model_qr_separable, "II.1");
+  setup(&m, qrh_model_find("qr-separable"), "II.1");
   qrh_error e;
   double s[6], d[36], w = 7;
   const double Fneg[9] = {1, 0, 0, 0, 1, 0, 0, 0, -0.5}, Fnan[9] = {1, 0, 0, 0, INFINITY, 0, 0, 0, 1};
@@ -561,8 +571,8 @@ static void test_eval_pk2(void **state) {
   (void)state;
   qrh_rng rng = {123};
   double ws = 0, wl = 0;
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
     for (int ic = 0; ic < NSAMPLE; ic++)
       for (int ax = 0; ax < 2; ax++) {
         qrh_material m;
@@ -572,11 +582,11 @@ static void test_eval_pk2(void **state) {
           qrh_rng_deformation(&rng, 0.6, 1.6, F);
           cauchy_green(F, c);
           qrh_point y;
-          assert_int_equal(qrh_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
+          assert_int_equal(qrhi_eval_C(&m, c, QRH_WANT_MATERIAL, &y, NULL), QRH_OK);
           double S[6], L[36], w, S0[6], w0;
           assert_int_equal(qrh_eval_pk2(&m, c, &w, S, L, NULL), QRH_OK);
-          ws = fmax(ws, qrh_assert_close_array(S, y.pk2, 6, 0, 1e-13, t->name));
-          wl = fmax(wl, qrh_assert_close_array(L, y.material, 36, 0, 1e-13, t->name));
+          ws = fmax(ws, qrh_assert_close_array(S, y.pk2, 6, 0, 1e-13, qrh_model_name(t)));
+          wl = fmax(wl, qrh_assert_close_array(L, y.material, 36, 0, 1e-13, qrh_model_name(t)));
           qrh_assert_close(w, y.energy, 1e-13, 1e-13 * qrh_max_abs(y.pk2, 6), "energy");
           assert_int_equal(qrh_eval_pk2(&m, c, &w0, S0, NULL, NULL), QRH_OK);
           assert_memory_equal(S0, S, sizeof S);
@@ -587,7 +597,7 @@ static void test_eval_pk2(void **state) {
   qrh_report_max("eval_pk2_vs_eval_C.pk2", ws, 1e-13);
   qrh_report_max("eval_pk2_vs_eval_C.material", wl, 1e-13);
   qrh_material m;
-  setup(&m, &qrh_model_qr_separable, "II.1");
+  setup(&m, qrh_model_find("qr-separable"), "II.1");
   qrh_error e;
   double S[6], L[36], w = 7;
   const double cneg[6] = {-0.2, 1, 1, 0, 0, 0}, cnan[6] = {1, 1, NAN, 0, 0, 0};

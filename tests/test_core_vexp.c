@@ -1,4 +1,4 @@
-/* test_core_vexp.c - the two-lane exponential kernel src/qrh_vexp.h (e^x and e^x - 1 for
+/* test_core_vexp.c - the two-lane exponential kernel src/core/qrh_vexp.h (e^x and e^x - 1 for
  * the QR-separable energies) against long-double references expl / expm1l.
  *
  * Error in ulps of the double nearest the reference, over 10^6 arguments in each of:

@@ -1,5 +1,5 @@
 /* test_drivers.c - verification drivers (issue 5): the mixed-boundary solver
- * (include/qrh_driver.h), the closed-form table (verification/closed_forms.c, compiled in
+ * (qrhyper.h: qrh_mixed_*), the closed-form table (verification/closed_forms.c, compiled in
  * here) and the `qrhyper verify` subcommands run through the CLI (QRH_CLI).
  *
  *   uniaxial stress, compressible neo-Hookean (classical and QR form, three cases), 10
@@ -24,7 +24,7 @@
 #include <sys/wait.h>
 
 #include "qrh_test.h"
-#include "qrh_driver.h"
+#include "qrh_internal.h"
 
 #include "../verification/closed_forms.c"
 
@@ -166,8 +166,8 @@ static void test_jacobian(void **state) {
     qrh_material m;
     const qrh_model_type *t = qrh_model_find(models[k]);
     double p[QRH_MAX_PARAMS];
-    for (int q = 0; q < t->nparam; q++) p[q] = t->param[q].example;
-    mat(&m, models[k], cases[k], p, t->nparam);
+    for (int q = 0; q < qrh_model_nparam(t); q++) p[q] = qrh_model_param(t, q)->example;
+    mat(&m, models[k], cases[k], p, qrh_model_nparam(t));
     for (int trial = 0; trial < 20; trial++) {
       double F[9];
       qrh_rng_deformation(&rng, 0.8, 1.25, F);
@@ -188,7 +188,7 @@ static void test_jacobian(void **state) {
         qrh_error e;
         if (qrh_eval(&m, Fs, QRH_WANT_ALL, &pt, &e)) fail_msg("%s", e.msg);
         double jac[36];
-        assert_int_equal(qrh_mixed_jacobian(&bc, Fs, &pt, jac), 6);
+        assert_int_equal(qrhi_mixed_jacobian(&bc, Fs, &pt, jac), 6);
         static const int fidx[6] = {0, 4, 8, 1, 2, 5}; /* free order: row-major upper / Voigt */
         static const int fidx_upper[6] = {0, 1, 2, 4, 5, 8};
         double jmax = qrh_max_abs(jac, 36);
@@ -207,7 +207,7 @@ static void test_jacobian(void **state) {
           sigma_at(&m, Fm, sm);
           /* Truesdell route: d tau = c : D + L tau + tau L^T, d sigma = d tau / J - sigma tr D */
           double Finv[9], L[9] = {0}, D[9], tau[9];
-          double det = qrh_det3(Fs);
+          double det = qrhi_det3(Fs);
           Finv[0] = (Fs[4] * Fs[8] - Fs[5] * Fs[7]) / det;
           Finv[1] = (Fs[2] * Fs[7] - Fs[1] * Fs[8]) / det;
           Finv[2] = (Fs[1] * Fs[5] - Fs[2] * Fs[4]) / det;
@@ -299,28 +299,28 @@ static void test_closed_forms(void **state) {
                                      "yeoh", "ogden-1", "ogden-2", "ogden-3", "gent", "demiray"};
   double worst = 0;
   int ncompared = 0;
-  for (int k = 0; qrh_models[k]; k++) {
-    const qrh_model_type *t = qrh_models[k];
+  for (int k = 0; qrh_model_at(k); k++) {
+    const qrh_model_type *t = qrh_model_at(k);
     double p[QRH_MAX_PARAMS];
-    for (int q = 0; q < t->nparam; q++) p[q] = t->param[q].example;
-    int nc = t->kind == QRH_KIND_QR ? 6 : 1;
+    for (int q = 0; q < qrh_model_nparam(t); q++) p[q] = qrh_model_param(t, q)->example;
+    int nc = qrh_model_uses_case(t) ? 6 : 1;
     for (int c = 0; c < nc; c++) {
       qrh_material m;
-      mat(&m, t->name, t->kind == QRH_KIND_QR ? cases[c] : NULL, p, t->nparam);
+      mat(&m, qrh_model_name(t), qrh_model_uses_case(t) ? cases[c] : NULL, p, qrh_model_nparam(t));
       for (int vol = 0; vol < QRH_NVOL; vol++) {
         qrh_material_set_vol(&m, vol, NULL);
         double a[3] = {1.15, 0.92, 1.04}, s[6], W;
         int have = vf_closed_triaxial(&m, a, s, &W, NULL);
         for (size_t q = 0; q < sizeof must / sizeof must[0]; q++)
-          if (!strcmp(t->name, must[q]) && !have) fail_msg("%s has no tri-axial closed form", t->name);
+          if (!strcmp(qrh_model_name(t), must[q]) && !have) fail_msg("%s has no tri-axial closed form", qrh_model_name(t));
         if (have) {
           double F[9] = {a[0], 0, 0, 0, a[1], 0, 0, 0, a[2]};
           qrh_point pt;
           qrh_error e;
           if (qrh_eval(&m, F, 0, &pt, &e)) fail_msg("%s", e.msg);
           double err = relerr6(pt.cauchy, s);
-          qrh_assert_close(err, 0, 0, 1e-10, "%s %s vol %d tri-axial sigma", t->name, m.kase->id, vol);
-          qrh_assert_close(pt.energy, W, 1e-10, 0, "%s tri-axial W", t->name);
+          qrh_assert_close(err, 0, 0, 1e-10, "%s %s vol %d tri-axial sigma", qrh_model_name(t), m.kase->id, vol);
+          qrh_assert_close(pt.energy, W, 1e-10, 0, "%s tri-axial W", qrh_model_name(t));
           worst = fmax(worst, err);
           ncompared++;
         }
@@ -337,8 +337,8 @@ static void test_closed_forms(void **state) {
           qrh_error e;
           if (qrh_eval(&m, F, 0, &pt, &e)) fail_msg("%s", e.msg);
           double err = relerr6(pt.cauchy, s);
-          qrh_assert_close(err, 0, 0, 1e-10, "%s %s shear plane %d sigma", t->name, m.kase->id, pl);
-          qrh_assert_close(pt.energy, W, 1e-10, 0, "%s shear W", t->name);
+          qrh_assert_close(err, 0, 0, 1e-10, "%s %s shear plane %d sigma", qrh_model_name(t), m.kase->id, pl);
+          qrh_assert_close(pt.energy, W, 1e-10, 0, "%s shear W", qrh_model_name(t));
           worst = fmax(worst, err);
           ncompared++;
         }

@@ -41,7 +41,7 @@ static int all_zero(const void *p, size_t n) {
 static void check_point(const qrh_material *m, const char *what, const double *in, int nin,
                         int st, const qrh_point *pt, const qrh_error *e, unsigned want) {
   char buf[512];
-  int len = snprintf(buf, sizeof buf, "%s %s case %s vol %d qr %d input", m->type->name, what,
+  int len = snprintf(buf, sizeof buf, "%s %s case %s vol %d qr %d input", qrh_model_name(m->type), what,
                      m->kase->id, m->vol, m->qr_method);
   for (int k = 0; k < nin && len < (int)sizeof buf - 32; k++)
     len += snprintf(buf + len, sizeof buf - (size_t)len, " %.3g", in[k]);
@@ -170,13 +170,13 @@ static void sweep_material(qrh_material *m) {
       if (st == QRH_OK) {
         if (!(isfinite(W) && all_finite(sg, 6) && (!w || all_finite(dd, 36))))
           violation("%s qrh_eval_cauchy: non-finite result returned as success (point %d)",
-                    m->type->name, k);
+                    qrh_model_name(m->type), k);
         n_ok++;
       } else {
         if (!(st == QRH_ERR_DOMAIN || st == QRH_ERR_NONFINITE) || e.msg[0] == '\0')
-          violation("%s qrh_eval_cauchy: status %d '%s'", m->type->name, st, e.msg);
+          violation("%s qrh_eval_cauchy: status %d '%s'", qrh_model_name(m->type), st, e.msg);
         for (int i = 0; i < 6; i++)
-          if (sg[i] != 0.0 || W != 0.0) violation("%s qrh_eval_cauchy: output not zeroed", m->type->name);
+          if (sg[i] != 0.0 || W != 0.0) violation("%s qrh_eval_cauchy: output not zeroed", qrh_model_name(m->type));
         n_err++;
       }
     }
@@ -198,21 +198,21 @@ static void sweep_material(qrh_material *m) {
       if (sl == QRH_OK) {
         if (!(isfinite(W) && all_finite(S, 6) && all_finite(L, 36)))
           violation("%s qrh_eval_pk2: non-finite result returned as success (point %d)",
-                    m->type->name, k);
+                    qrh_model_name(m->type), k);
       } else if (!(sl == QRH_ERR_DOMAIN || sl == QRH_ERR_NONFINITE) || e2.msg[0] == '\0' ||
                  W != 0.0 || S[0] != 0.0 || L[0] != 0.0) {
-        violation("%s qrh_eval_pk2: status %d '%s' (or output not zeroed)", m->type->name, sl,
+        violation("%s qrh_eval_pk2: status %d '%s' (or output not zeroed)", qrh_model_name(m->type), sl,
                   e2.msg);
       }
     }
-    int st = qrh_eval_C(m, c, QRH_WANT_MATERIAL, &pt, &e);
+    int st = qrhi_eval_C(m, c, QRH_WANT_MATERIAL, &pt, &e);
     if (st == QRH_OK && !(all_finite(pt.pk2, 6) && all_finite(pt.material, 36) &&
                           isfinite(pt.energy) && all_finite(pt.tau, 6) && all_finite(pt.cauchy, 6)))
-      violation("%s qrh_eval_C: non-finite result returned as success (point %d)", m->type->name, k);
+      violation("%s qrh_eval_C: non-finite result returned as success (point %d)", qrh_model_name(m->type), k);
     if (st == QRH_OK) n_ok++;
     else {
       if (!(st == QRH_ERR_DOMAIN || st == QRH_ERR_NONFINITE) || e.msg[0] == '\0')
-        violation("%s qrh_eval_C: status %d '%s'", m->type->name, st, e.msg);
+        violation("%s qrh_eval_C: status %d '%s'", qrh_model_name(m->type), st, e.msg);
       n_err++;
     }
   }
@@ -224,18 +224,18 @@ static void test_extreme_sweep(void **state) {
   static const char *const cases[] = {"I.1", "I.7", "II.9", "II.24"};
   n_ok = n_err = n_bad = 0;
   int nmat = 0;
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
     double p[QRH_MAX_PARAMS];
-    for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+    for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
     for (int ci = 0; ci < 4; ci++)
-      for (int vol = 0; vol < (t->uses_vol ? QRH_NVOL : 1); vol++)
+      for (int vol = 0; vol < QRH_NVOL; vol++)
         for (int qr = 0; qr < 2; qr++) {
           qrh_material m;
           qrh_error e;
-          assert_int_equal(qrh_material_setup(&m, t, qrh_case_find(cases[ci]), p, t->nparam, &e),
+          assert_int_equal(qrh_material_setup(&m, t, qrh_case_find(cases[ci]), p, qrh_model_nparam(t), &e),
                            QRH_OK);
-          if (t->uses_vol) assert_int_equal(qrh_material_set_vol(&m, vol, &e), QRH_OK);
+          assert_int_equal(qrh_material_set_vol(&m, vol, &e), QRH_OK);
           assert_int_equal(qrh_material_set_qr_method(&m, qr, &e), QRH_OK);
           sweep_material(&m);
           nmat++;
@@ -253,12 +253,12 @@ static void test_extreme_sweep(void **state) {
 /* Non-finite and degenerate inputs are clear errors, never success. */
 static void test_nonfinite_inputs(void **state) {
   (void)state;
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
     double p[QRH_MAX_PARAMS];
-    for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+    for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
     qrh_material m;
-    assert_int_equal(qrh_material_setup(&m, t, NULL, p, t->nparam, NULL), QRH_OK);
+    assert_int_equal(qrh_material_setup(&m, t, NULL, p, qrh_model_nparam(t), NULL), QRH_OK);
     const double bad[] = {NAN, INFINITY, -INFINITY};
     for (int b = 0; b < 3; b++)
       for (int k = 0; k < 9; k++) {

@@ -17,10 +17,10 @@
 #include <unistd.h>
 
 #include "qrh_test.h"
-#include "qrh_fit.h"
-#include "qrh_driver.h"
-#include "qrh_cx.h"
-#include "qrh_moduli.h"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
 
 #define DATA_DIR "verification/data/brain"
 
@@ -42,7 +42,7 @@ static void material(qrh_material *m, const char *name, const double *p) {
   qrh_error e;
   const qrh_model_type *t = qrh_model_find(name);
   assert_non_null(t);
-  int st = qrh_material_init(m, name, NULL, p, t->nparam, &e);
+  int st = qrh_material_init(m, name, NULL, p, qrh_model_nparam(t), &e);
   if (st) print_error("%s\n", e.msg);
   assert_int_equal(st, QRH_OK);
 }
@@ -132,7 +132,7 @@ static void test_forward_closed_forms(void **state) {
   for (int k = 0; k <= 20; k++) {
     double l = 0.8 + 0.02 * k, P, a2;
     int it;
-    assert_int_equal(qrh_fit_uniaxial(&m, l, 0, &P, NULL, &a2, &it, &e), QRH_OK);
+    assert_int_equal(qrhi_fit_uniaxial(&m, l, 0, &P, NULL, &a2, &it, &e), QRH_OK);
     double ref = ogden_uni(p[0], p[1], l); /* W_Lambda only acts (THEORY 6, 7) */
     qrh_assert_close(P, ref, 1e-12, 1e-14, "qr-separable P11 at l = %g", l);
     qrh_assert_close(a2, 1 / sqrt(l), 4 * DBL_EPSILON, 0, "lateral stretch");
@@ -174,39 +174,39 @@ static void test_forward_closed_forms(void **state) {
 static void test_jacobian_all_models(void **state) {
   (void)state;
   double worst = 0;
-  for (int i = 0; qrh_models[i]; i++) {
-    const qrh_model_type *t = qrh_models[i];
+  for (int i = 0; qrh_model_at(i); i++) {
+    const qrh_model_type *t = qrh_model_at(i);
     double p[QRH_MAX_PARAMS];
-    for (int j = 0; j < t->nparam; j++) p[j] = t->param[j].example;
+    for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
     qrh_material m;
     qrh_error e;
-    if (qrh_material_setup(&m, t, NULL, p, t->nparam, &e) != QRH_OK) {
-      print_error("%s: example parameters rejected: %s\n", t->name, e.msg);
+    if (qrh_material_setup(&m, t, NULL, p, qrh_model_nparam(t), &e) != QRH_OK) {
+      print_error("%s: example parameters rejected: %s\n", qrh_model_name(t), e.msg);
       fail();
     }
     unsigned long all = 0;
-    for (int j = 0; j < t->nparam; j++) all |= 1ul << j;
+    for (int j = 0; j < qrh_model_nparam(t); j++) all |= 1ul << j;
     static const double xs[3][2] = {{1.04, 1.1}, {0.95, 0.9}, {0.08, 0.2}};
     for (int md = 0; md < 3; md++)
       for (int q = 0; q < 2; q++) {
         double P, dP[QRH_MAX_PARAMS];
         int st = qrh_fit_response(&m, md, xs[md][q], all, &P, dP, &e);
-        if (st) print_error("%s %s: %s\n", t->name, mode_name[md], e.msg);
+        if (st) print_error("%s %s: %s\n", qrh_model_name(t), mode_name[md], e.msg);
         assert_int_equal(st, QRH_OK);
-        for (int j = 0; j < t->nparam; j++) {
+        for (int j = 0; j < qrh_model_nparam(t); j++) {
           /* central difference, relative step 1e-6: truncation + round-off ~1e-9 rel */
           double h = 1e-6 * fmax(fabs(p[j]), 1e-3), pp[QRH_MAX_PARAMS], Pp, Pm;
           qrh_material mp;
           memcpy(pp, p, sizeof pp);
           pp[j] = p[j] + h;
-          assert_int_equal(qrh_material_setup(&mp, t, NULL, pp, t->nparam, &e), QRH_OK);
+          assert_int_equal(qrh_material_setup(&mp, t, NULL, pp, qrh_model_nparam(t), &e), QRH_OK);
           assert_int_equal(qrh_fit_response(&mp, md, xs[md][q], 0, &Pp, NULL, &e), QRH_OK);
           pp[j] = p[j] - h;
-          assert_int_equal(qrh_material_setup(&mp, t, NULL, pp, t->nparam, &e), QRH_OK);
+          assert_int_equal(qrh_material_setup(&mp, t, NULL, pp, qrh_model_nparam(t), &e), QRH_OK);
           assert_int_equal(qrh_fit_response(&mp, md, xs[md][q], 0, &Pm, NULL, &e), QRH_OK);
           double fd = (Pp - Pm) / (2 * h), sc = fabs(P) / fmax(fabs(p[j]), 1e-3);
-          qrh_assert_close(dP[j], fd, 1e-6, 1e-8 * sc, "%s %s x=%g dP/d%s", t->name,
-                           mode_name[md], xs[md][q], t->param[j].name);
+          qrh_assert_close(dP[j], fd, 1e-6, 1e-8 * sc, "%s %s x=%g dP/d%s", qrh_model_name(t),
+                           mode_name[md], xs[md][q], qrh_model_param(t, j)->name);
           /* worst error relative to the tolerance scale (fd round-off ~ eps |P| / h) */
           worst = fmax(worst, fabs(dP[j] - fd) / (fabs(fd) + 1e-8 * sc));
         }
@@ -220,25 +220,25 @@ static void test_jacobian_all_models(void **state) {
 static void test_small_strain_all_models(void **state) {
   (void)state;
   double worst = 0;
-  for (int i = 0; qrh_models[i]; i++) {
-    const qrh_model_type *t = qrh_models[i];
+  for (int i = 0; qrh_model_at(i); i++) {
+    const qrh_model_type *t = qrh_model_at(i);
     double p[QRH_MAX_PARAMS], G0, E0;
-    for (int j = 0; j < t->nparam; j++) p[j] = t->param[j].example;
+    for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
     qrh_material m;
     qrh_error e;
     qrh_moduli mod;
-    assert_int_equal(qrh_material_setup(&m, t, NULL, p, t->nparam, &e), QRH_OK);
+    assert_int_equal(qrh_material_setup(&m, t, NULL, p, qrh_model_nparam(t), &e), QRH_OK);
     assert_int_equal(qrh_fit_small_strain(&m, &G0, &E0, &e), QRH_OK);
-    assert_int_equal(qrh_moduli_get(&m, &mod, &e), QRH_OK);
+    assert_int_equal(qrh_material_moduli(&m, QRH_MODULI_AUTO, &mod, &e), QRH_OK);
     /* isochoric uniaxial E0 = 3 mu_stretch; simple shear G0 = mu_shear(12) */
-    qrh_assert_close(G0, mod.mu_shear[0], 1e-10, 0, "%s G0", t->name);
-    qrh_assert_close(E0, 3 * mod.mu_stretch, 1e-10, 0, "%s E0", t->name);
+    qrh_assert_close(G0, mod.mu_shear[0], 1e-10, 0, "%s G0", qrh_model_name(t));
+    qrh_assert_close(E0, 3 * mod.mu_stretch, 1e-10, 0, "%s E0", qrh_model_name(t));
     worst = fmax(worst, fabs(E0 - 3 * mod.mu_stretch) / (3 * mod.mu_stretch));
     /* and the slope of the forward response at l = 1 (central difference, h = 1e-5) */
     double Pp, Pm;
     assert_int_equal(qrh_fit_response(&m, QRH_FIT_TENSION, 1 + 1e-5, 0, &Pp, NULL, &e), QRH_OK);
-    assert_int_equal(qrh_fit_uniaxial(&m, 1 - 1e-5, 0, &Pm, NULL, NULL, NULL, &e), QRH_OK);
-    qrh_assert_close((Pp - Pm) / 2e-5, E0, 1e-6, 0, "%s dP11/dl at l = 1", t->name);
+    assert_int_equal(qrhi_fit_uniaxial(&m, 1 - 1e-5, 0, &Pm, NULL, NULL, NULL, &e), QRH_OK);
+    qrh_assert_close((Pp - Pm) / 2e-5, E0, 1e-6, 0, "%s dP11/dl at l = 1", qrh_model_name(t));
   }
   qrh_report("fit_small_strain_vs_moduli_worst_rel", worst);
 }
@@ -262,12 +262,10 @@ static const qrh_param_info ortho_params[] = {
     {"mu2", "kPa", 0, HUGE_VAL, QRH_PARAM_LO_OPEN, 2.0, "lateral 2"},
     {"mu3", "kPa", 0, HUGE_VAL, QRH_PARAM_LO_OPEN, 0.5, "lateral 3"},
     {"mu_s", "kPa", 0, HUGE_VAL, QRH_PARAM_LO_OPEN, 1.0, "shear"},
-    {"kappa", "kPa", 0, HUGE_VAL, QRH_PARAM_LO_OPEN, 50.0, "bulk"},
 };
 static const qrh_model_type ortho_type = {
-    .name = "test-ortho", .id = 999, .kind = QRH_KIND_QR, .summary = "test only",
-    .energy_text = "test only", .nparam = 5, .param = ortho_params, .uses_vol = 1,
-    .energy = ortho_energy, .energy_cx = (void (*)(void))ortho_energy_cx,
+    .name = "test-ortho", .id = 999, .summary = "test only", .formula = "test only",
+    .nparam = 4, .param = ortho_params, QRH_USE_QR_ENERGY(ortho_energy),
 };
 static double ortho_P(const double *p, double l) {
   double b = p[2] - p[1], a = (-b + sqrt(b * b + 4 * p[1] * p[2] / l)) / (2 * p[1]);
@@ -283,7 +281,7 @@ static void test_lateral_newton(void **state) {
   for (int q = 0; q <= 10; q++) {
     double l = 0.85 + 0.03 * q, P, dP[5], a2;
     int it;
-    assert_int_equal(qrh_fit_uniaxial(&m, l, 0x1f, &P, dP, &a2, &it, &e), QRH_OK);
+    assert_int_equal(qrhi_fit_uniaxial(&m, l, 0x1f, &P, dP, &a2, &it, &e), QRH_OK);
     if (q != 5) assert_true(it > 0); /* l != 1: a2 = l^(-1/2) is not the solution */
     qrh_assert_close(P, ortho_P(p, l), 1e-12, 1e-14, "ortho P11 at l = %g", l);
     worst = fmax(worst, fabs(P - ortho_P(p, l)) / fmax(fabs(P), 1e-300));
@@ -293,13 +291,13 @@ static void test_lateral_newton(void **state) {
       pp[j] += h, pm[j] -= h;
       double fd = (ortho_P(pp, l) - ortho_P(pm, l)) / (2 * h);
       /* fd round-off of the closed form: ~eps |P| / h ~ 1e-10 */
-      qrh_assert_close(dP[j], fd, 1e-7, 1e-9, "ortho dP11/d%s at l = %g", ortho_params[j].name, l);
+      qrh_assert_close(dP[j], fd, 1e-7, 1e-9, "ortho dP11/d%s at l = %g", qrh_model_param(&ortho_type, j)->name, l);
     }
     /* compressible route and the driver with large kappa agree to O(mu / kappa) */
     double pk[5] = {p[0], p[1], p[2], p[3], 1e6}, Pc;
     qrh_material mk;
     assert_int_equal(qrh_material_setup(&mk, &ortho_type, NULL, pk, 5, &e), QRH_OK);
-    assert_int_equal(qrh_fit_uniaxial_compressible(&mk, l, &Pc, NULL, NULL, &e), QRH_OK);
+    assert_int_equal(qrhi_fit_uniaxial_compressible(&mk, l, &Pc, NULL, NULL, &e), QRH_OK);
     qrh_assert_close(Pc, P, 2e-5, 1e-9, "ortho compressible (kappa 1e6) vs incompressible");
   }
   qrh_report("fit_lateral_newton_closed_form_worst_rel", worst);
@@ -323,6 +321,60 @@ static double driver_P11(const qrh_material *m, double l) {
   return pt.J * pt.cauchy[0] / l; /* P = J sigma F^-T */
 }
 
+/* Regression (model contract v2): a descriptor without a complex-step instance is usable
+ * for values, and everything that needs the complex instance returns UNSUPPORTED with a
+ * message instead of calling through a NULL pointer (0.2: qrh_fit_response(..., dmask = 1)
+ * on a copy of neo-hookean with response_cx = NULL crashed). Both a copy of a registry
+ * descriptor with its complex instance removed and a test model declared real-only. */
+static const qrh_model_type ortho_real_type = {
+    .name = "test-ortho-real", .id = 998, .summary = "test only", .formula = "test only",
+    .nparam = 4, .param = ortho_params, QRH_USE_QR_ENERGY_REAL(ortho_energy),
+};
+
+static void test_no_complex_instance(void **state) {
+  (void)state;
+  qrh_model_type nh = *qrh_model_find("neo-hookean");
+  nh.fn.response.cx = NULL;
+  const qrh_model_type *types[2] = {&nh, &ortho_real_type};
+  const double pn[2] = {1.0, 50.0}, po[5] = {1.0, 2.0, 0.5, 1.0, 50.0};
+  const double *ps[2] = {pn, po};
+  for (int k = 0; k < 2; k++) {
+    const qrh_model_type *t = types[k];
+    assert_false(qrhi_model_has_cx(t));
+    qrh_material m;
+    qrh_error e;
+    assert_int_equal(qrh_material_setup(&m, t, NULL, ps[k], qrh_model_nparam(t), &e), QRH_OK);
+    double P, dP[QRH_MAX_PARAMS];
+    /* values work */
+    assert_int_equal(qrh_fit_response(&m, QRH_FIT_TENSION, 1.1, 0, &P, NULL, &e), QRH_OK);
+    assert_true(isfinite(P) && P > 0);
+    const double F[9] = {1.1, 0.1, 0, 0, 0.95, 0, 0, 0, 1};
+    qrh_point pt;
+    assert_int_equal(qrh_eval(&m, F, QRH_WANT_ALL, &pt, &e), QRH_OK);
+    /* derivatives need the complex instance */
+    e.msg[0] = 0;
+    assert_int_equal(qrh_fit_response(&m, QRH_FIT_TENSION, 1.1, 1ul, &P, dP, &e), QRH_ERR_UNSUPPORTED);
+    assert_non_null(strstr(e.msg, "complex-step"));
+    assert_int_equal(qrh_fit_response(&m, QRH_FIT_SHEAR, 0.1, 1ul, &P, dP, &e), QRH_ERR_UNSUPPORTED);
+    qrh_cx Fc[9];
+    for (int j = 0; j < 9; j++) Fc[j] = F[j];
+    qrhi_point_cx y;
+    assert_int_equal(qrhi_eval_cx(&m, NULL, Fc, 0, &y, &e), QRH_ERR_UNSUPPORTED);
+    assert_true(creal(y.energy) == 0.0);
+    /* the fitter says so up front */
+    qrh_fit_data d;
+    const double x[4] = {1.02, 1.05, 1.08, 1.1}, yv[4] = {0.05, 0.12, 0.2, 0.26};
+    assert_int_equal(qrh_fit_data_set(&d, QRH_FIT_TENSION, 4, x, yv, &e), QRH_OK);
+    qrh_fit_problem pb;
+    qrh_fit_problem_init(&pb, t);
+    pb.data[QRH_FIT_TENSION] = &d;
+    qrh_fit_result res;
+    assert_int_equal(qrh_fit_run(&pb, &res, &e), QRH_ERR_UNSUPPORTED);
+    assert_non_null(strstr(e.msg, qrh_model_name(t)));
+    qrh_fit_data_free(&d);
+  }
+}
+
 static void test_incompressible_vs_driver(void **state) {
   (void)state;
   static const char *models[] = {"qr-separable", "neo-hookean", "qr-neo-hookean", "ogden-1"};
@@ -330,31 +382,31 @@ static void test_incompressible_vs_driver(void **state) {
   for (int v = 0; v < 4; v++) {
     const qrh_model_type *t = qrh_model_find(models[v]);
     if (!t) continue;
-    int kj = qrh_param_index(t, "kappa");
+    int kj = qrh_model_param_index(t, "kappa");
     assert_true(kj >= 0);
     for (int kk = 0; kk < 2; kk++) {
       double p[QRH_MAX_PARAMS];
-      for (int j = 0; j < t->nparam; j++) p[j] = t->param[j].example;
+      for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
       p[kj] = kk == 0 ? 1e4 : 1e6; /* kappa / mu = 1e4 .. 1e6 */
       qrh_material m;
       qrh_error e;
-      assert_int_equal(qrh_material_setup(&m, t, NULL, p, t->nparam, &e), QRH_OK);
+      assert_int_equal(qrh_material_setup(&m, t, NULL, p, qrh_model_nparam(t), &e), QRH_OK);
       double diff = 0;
       for (int q = 0; q <= 10; q++) {
         double l = 0.9 + 0.02 * q, Pi, Pc, Pd;
-        assert_int_equal(qrh_fit_uniaxial(&m, l, 0, &Pi, NULL, NULL, NULL, &e), QRH_OK);
+        assert_int_equal(qrhi_fit_uniaxial(&m, l, 0, &Pi, NULL, NULL, NULL, &e), QRH_OK);
         Pd = driver_P11(&m, l);
-        assert_int_equal(qrh_fit_uniaxial_compressible(&m, l, &Pc, NULL, NULL, &e), QRH_OK);
+        assert_int_equal(qrhi_fit_uniaxial_compressible(&m, l, &Pc, NULL, NULL, &e), QRH_OK);
         /* the two compressible solvers agree to round-off (same equations): one ulp of
          * a lateral stretch moves the stress by ~kappa eps */
         qrh_assert_close(Pc, Pd, 1e-12, 64 * DBL_EPSILON * p[kj], "%s own compressible vs driver",
-                         t->name);
+                         qrh_model_name(t));
         double sc = fmax(fabs(Pi), 1e-3);
         diff = fmax(diff, fabs(Pd - Pi) / sc);
       }
       /* O(mu / kappa): below 2e-3 at kappa = 1e4 and 2e-5 at kappa = 1e6 */
       if (diff > (kk == 0 ? 2e-3 : 2e-5))
-        print_error("%s kappa %g: incompressible vs driver rel diff %g\n", t->name, p[kj], diff);
+        print_error("%s kappa %g: incompressible vs driver rel diff %g\n", qrh_model_name(t), p[kj], diff);
       assert_true(diff <= (kk == 0 ? 2e-3 : 2e-5));
       worst[kk] = fmax(worst[kk], diff);
     }
@@ -392,10 +444,10 @@ static void test_cortex_ogden1(void **state) {
   qrh_assert_close(r.r2[0], 0.926, 0, 0.005, "ogden-1 cortex R2 tension");
   qrh_assert_close(r.r2[1], 0.998, 0, 0.005, "ogden-1 cortex R2 compression");
   qrh_assert_close(r.r2[2], 0.973, 0, 0.005, "ogden-1 cortex R2 shear");
-  int jm = qrh_param_index(pb.type, "mu"), ja = qrh_param_index(pb.type, "alpha");
+  int jm = qrh_model_param_index(pb.type, "mu"), ja = qrh_model_param_index(pb.type, "alpha");
   qrh_assert_close(r.p[jm], 1.50, 0.02, 0, "ogden-1 cortex mu [kPa]");
   qrh_assert_close(r.p[ja], -18.1, 0.02, 0, "ogden-1 cortex alpha");
-  assert_int_equal(r.state[qrh_param_index(pb.type, "kappa")], QRH_FIT_DROPPED);
+  assert_int_equal(r.state[qrh_model_param_index(pb.type, "kappa")], QRH_FIT_DROPPED);
   qrh_report("fit_cortex_ogden1_r2_tension", r.r2[0]);
   qrh_report("fit_cortex_ogden1_r2_compression", r.r2[1]);
   qrh_report("fit_cortex_ogden1_r2_shear", r.r2[2]);
@@ -452,7 +504,7 @@ static void recover(const char *model, const double *ptrue, double *worst) {
   qrh_material m;
   material(&m, model, ptrue);
   qrh_fit_data d[3];
-  synth(&m, 0x5eed0000u + (uint64_t)t->id, d);
+  synth(&m, 0x5eed0000u + (uint64_t)qrh_model_id(t), d);
   qrh_fit_problem pb;
   qrh_fit_problem_init(&pb, t);
   for (int md = 0; md < 3; md++) pb.data[md] = &d[md];
@@ -461,9 +513,9 @@ static void recover(const char *model, const double *ptrue, double *worst) {
   assert_int_equal(qrh_fit_run(&pb, &r, &e), QRH_OK);
   assert_true(r.converged);
   double w = 0;
-  for (int j = 0; j < t->nparam; j++) {
+  for (int j = 0; j < qrh_model_nparam(t); j++) {
     if (r.state[j] != QRH_FIT_FREE) continue;
-    qrh_assert_close(r.p[j], ptrue[j], 0.03, 0, "%s recovered %s", model, t->param[j].name);
+    qrh_assert_close(r.p[j], ptrue[j], 0.03, 0, "%s recovered %s", model, qrh_model_param(t, j)->name);
     w = fmax(w, fabs(r.p[j] - ptrue[j]) / fabs(ptrue[j]));
   }
   print_message("%s: worst relative parameter error %.4g (%d free)\n", model, w, r.nfree);
@@ -633,6 +685,7 @@ int main(void) {
       cmocka_unit_test(test_jacobian_all_models),
       cmocka_unit_test(test_small_strain_all_models),
       cmocka_unit_test(test_lateral_newton),
+      cmocka_unit_test(test_no_complex_instance),
       cmocka_unit_test(test_incompressible_vs_driver),
       cmocka_unit_test(test_cortex_ogden1),
       cmocka_unit_test(test_cortex_qr_separable),

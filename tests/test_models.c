@@ -25,31 +25,32 @@
 #include <string.h>
 
 #include "qrh_test.h"
-#include "qrh_cx.h"
-#include "qrh_moduli.h"
+#include "../verification/closed_forms.c"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
 
 static const char *const qr_cases[] = {"II.1", "I.2", "I.4", "I.7", "I.10", "II.9", "II.16",
                                        "II.24"};
 #define NQRCASES ((int)(sizeof qr_cases / sizeof qr_cases[0]))
-static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
+/* vi, vj: the Voigt index maps (from verification/closed_forms.c) */
 
 static void setup_p(qrh_material *m, const qrh_model_type *t, const char *case_id,
                     const double *p, int vol) {
   qrh_error e;
-  if (qrh_material_setup(m, t, case_id ? qrh_case_find(case_id) : NULL, p, t->nparam, &e))
-    fail_msg("setup %s: %s", t->name, e.msg);
-  if (qrh_material_set_vol(m, vol, &e)) fail_msg("vol %s: %s", t->name, e.msg);
+  if (qrh_material_setup(m, t, case_id ? qrh_case_find(case_id) : NULL, p, qrh_model_nparam(t), &e))
+    fail_msg("setup %s: %s", qrh_model_name(t), e.msg);
+  if (qrh_material_set_vol(m, vol, &e)) fail_msg("vol %s: %s", qrh_model_name(t), e.msg);
 }
 
 static void setup_ex(qrh_material *m, const qrh_model_type *t, const char *case_id, int vol) {
   double p[QRH_MAX_PARAMS];
-  for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+  for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
   setup_p(m, t, case_id, p, vol);
 }
 
 static void eval_ok(const qrh_material *m, const double F[9], unsigned want, qrh_point *pt) {
   qrh_error e;
-  if (qrh_eval(m, F, want, pt, &e) != QRH_OK) fail_msg("%s: %s", m->type->name, e.msg);
+  if (qrh_eval(m, F, want, pt, &e) != QRH_OK) fail_msg("%s: %s", qrh_model_name(m->type), e.msg);
 }
 
 /* F_eps = F + eps E F, E = (e_k (x) e_l + e_l (x) e_k)/2 for Voigt column K. */
@@ -65,19 +66,19 @@ static void perturb(const double F[9], int K, double eps, double out[9]) {
     }
 }
 
-static int ncases_of(const qrh_model_type *t) { return t->kind == QRH_KIND_QR ? NQRCASES : 1; }
+static int ncases_of(const qrh_model_type *t) { return qrh_model_uses_case(t) ? NQRCASES : 1; }
 
 /* ---- every model: finite differences, symmetry, zero stress, small strain --------- */
 static void test_every_model_fd(void **state) {
   (void)state;
-  for (int im = 0; qrh_models[im]; im++) {
-    const qrh_model_type *t = qrh_models[im];
+  for (int im = 0; qrh_model_at(im); im++) {
+    const qrh_model_type *t = qrh_model_at(im);
     double w_st = 0, w_tg = 0, w_sym = 0, w_zero = 0, w_small = 0, w_small_t = 0;
     qrh_rng rng = {1000u + (unsigned)im};
     for (int ic = 0; ic < ncases_of(t); ic++)
       for (int vol = 0; vol < QRH_NVOL; vol++) {
         qrh_material m;
-        setup_ex(&m, t, t->kind == QRH_KIND_QR ? qr_cases[ic] : NULL, vol);
+        setup_ex(&m, t, qrh_model_uses_case(t) ? qr_cases[ic] : NULL, vol);
         for (int n = 0; n < 4; n++) {
           double F[9];
           qrh_rng_deformation(&rng, 0.8, 1.25, F);
@@ -101,7 +102,7 @@ static void test_every_model_fd(void **state) {
           for (int I = 0; I < 6; I++)
             for (int K = 0; K < 6; K++)
               as = fmax(as, fabs(p0.ddsdde[6 * I + K] - p0.ddsdde[6 * K + I]) / sc);
-          if (as > 1e-12) fail_msg("%s: DDSDDE asymmetry %.3g > 1e-12", t->name, as);
+          if (as > 1e-12) fail_msg("%s: DDSDDE asymmetry %.3g > 1e-12", qrh_model_name(t), as);
           w_sym = fmax(w_sym, as);
         }
         /* F = I: zero stress and the small-strain matrix */
@@ -109,16 +110,16 @@ static void test_every_model_fd(void **state) {
         qrh_point pi;
         eval_ok(&m, I3, QRH_WANT_DDSDDE, &pi);
         double sc = qrh_max_abs(pi.ddsdde, 36), z = qrh_max_abs(pi.tau, 6) / sc;
-        if (z > 1e3 * DBL_EPSILON) fail_msg("%s: |tau(I)| / |D| = %.3g", t->name, z);
+        if (z > 1e3 * DBL_EPSILON) fail_msg("%s: |tau(I)| / |D| = %.3g", qrh_model_name(t), z);
         w_zero = fmax(w_zero, z);
         qrh_moduli mod, modt;
         qrh_error e;
-        assert_int_equal(qrh_moduli_get(&m, &mod, &e), QRH_OK);
+        assert_int_equal(qrh_material_moduli(&m, QRH_MODULI_AUTO, &mod, &e), QRH_OK);
         assert_int_equal(mod.closed_form, 1); /* every registry model has a closed form */
         double D[36];
         qrh_moduli_matrix(&mod, D);
         w_small = fmax(w_small, qrh_assert_close_array(pi.ddsdde, D, 36, 0, 1e-10, "D(I)"));
-        assert_int_equal(qrh_moduli_from_tangent(&m, &modt, &e), QRH_OK);
+        assert_int_equal(qrh_material_moduli(&m, QRH_MODULI_TANGENT, &modt, &e), QRH_OK);
         double got[5] = {modt.mu_stretch, modt.mu_shear[0], modt.mu_shear[1], modt.mu_shear[2],
                          modt.kappa};
         double want[5] = {mod.mu_stretch, mod.mu_shear[0], mod.mu_shear[1], mod.mu_shear[2],
@@ -126,17 +127,17 @@ static void test_every_model_fd(void **state) {
         w_small_t = fmax(w_small_t, qrh_assert_close_array(got, want, 5, 0, 1e-10, "moduli"));
         assert_int_equal(modt.isotropic, mod.isotropic);
         double eig[6];
-        assert_int_equal(qrh_moduli_identity_eigen(&m, eig, &e), QRH_OK);
-        if (!(eig[0] > 0)) fail_msg("%s: tangent at F = I not positive definite", t->name);
+        assert_int_equal(qrh_material_identity_eigenvalues(&m, eig, &e), QRH_OK);
+        if (!(eig[0] > 0)) fail_msg("%s: tangent at F = I not positive definite", qrh_model_name(t));
         for (int k = 0; k < 5; k++) /* eigenvalues: 3 kappa, 2 mu_stretch (x2), mu_c */
           if (eig[k] > eig[k + 1] * (1 + 1e-12)) fail_msg("dsyev order");
       }
-    qrh_reportf(w_st, "models.%s.stress_vs_fd_energy", t->name);
-    qrh_reportf(w_tg, "models.%s.ddsdde_vs_fd", t->name);
-    qrh_reportf(w_sym, "models.%s.ddsdde_asymmetry", t->name);
-    qrh_reportf(w_zero, "models.%s.stress_at_identity", t->name);
-    qrh_reportf(w_small, "models.%s.small_strain_matrix", t->name);
-    qrh_reportf(w_small_t, "models.%s.moduli_tangent_vs_closed", t->name);
+    qrh_reportf(w_st, "models.%s.stress_vs_fd_energy", qrh_model_name(t));
+    qrh_reportf(w_tg, "models.%s.ddsdde_vs_fd", qrh_model_name(t));
+    qrh_reportf(w_sym, "models.%s.ddsdde_asymmetry", qrh_model_name(t));
+    qrh_reportf(w_zero, "models.%s.stress_at_identity", qrh_model_name(t));
+    qrh_reportf(w_small, "models.%s.small_strain_matrix", qrh_model_name(t));
+    qrh_reportf(w_small_t, "models.%s.moduli_tangent_vs_closed", qrh_model_name(t));
   }
 }
 
@@ -144,15 +145,15 @@ static void test_every_model_fd(void **state) {
 static void test_every_model_complex_step(void **state) {
   (void)state;
   const double h = 1e-30;
-  for (int im = 0; qrh_models[im]; im++) {
-    const qrh_model_type *t = qrh_models[im];
+  for (int im = 0; qrh_model_at(im); im++) {
+    const qrh_model_type *t = qrh_model_at(im);
     double w_tau = 0, w_w = 0, w_pw = 0, w_pt = 0;
     qrh_rng rng = {5000u + (unsigned)im};
     for (int ic = 0; ic < ncases_of(t); ic++) {
       qrh_material m;
-      setup_ex(&m, t, t->kind == QRH_KIND_QR ? qr_cases[ic] : NULL, ic % QRH_NVOL);
-      qrhi_material_cx mc;
-      qrhi_material_cx_from(&m, NULL, &mc);
+      setup_ex(&m, t, qrh_model_uses_case(t) ? qr_cases[ic] : NULL, ic % QRH_NVOL);
+      qrh_cx mc[QRH_MAX_PARAMS];
+      qrh_test_cx_params(&m, NULL, mc);
       for (int n = 0; n < 2; n++) {
         double F[9];
         qrh_rng_deformation(&rng, 0.8, 1.25, F);
@@ -165,7 +166,7 @@ static void test_every_model_complex_step(void **state) {
           qrh_cx Fc[9];
           for (int k = 0; k < 9; k++) Fc[k] = F[k] + h * (Fd[k] - F[k]) * _Complex_I;
           qrhi_point_cx y;
-          assert_int_equal(qrhi_eval_cx(&mc, Fc, 0, &y, NULL), QRH_OK);
+          assert_int_equal(qrhi_eval_cx(&m, mc, Fc, 0, &y, NULL), QRH_OK);
           for (int I = 0; I < 6; I++) col[6 * I + K] = cimag(y.tau[I]) / h / p0.J;
           dW[K] = cimag(y.energy) / h;
         }
@@ -174,15 +175,15 @@ static void test_every_model_complex_step(void **state) {
         /* parameters */
         double gcs[QRH_MAX_PARAMS], gfd[QRH_MAX_PARAMS], tcs[6 * QRH_MAX_PARAMS],
             tfd[6 * QRH_MAX_PARAMS];
-        for (int k = 0; k < t->nparam; k++) {
+        for (int k = 0; k < qrh_model_nparam(t); k++) {
           double im_p[QRH_MAX_PARAMS] = {0};
           im_p[k] = h;
-          qrhi_material_cx mk;
-          qrhi_material_cx_from(&m, im_p, &mk);
+          qrh_cx mk[QRH_MAX_PARAMS];
+          qrh_test_cx_params(&m, im_p, mk);
           qrh_cx Fc[9];
           for (int j = 0; j < 9; j++) Fc[j] = F[j];
           qrhi_point_cx y;
-          assert_int_equal(qrhi_eval_cx(&mk, Fc, 0, &y, NULL), QRH_OK);
+          assert_int_equal(qrhi_eval_cx(&m, mk, Fc, 0, &y, NULL), QRH_OK);
           gcs[k] = cimag(y.energy) / h;
           for (int I = 0; I < 6; I++) tcs[6 * k + I] = cimag(y.tau[I]) / h;
           const double dp = 1e-6 * fmax(fabs(m.p[k]), 1.0);
@@ -195,11 +196,11 @@ static void test_every_model_complex_step(void **state) {
           gfd[k] = (a.energy - b.energy) / (2 * dp);
           for (int I = 0; I < 6; I++) tfd[6 * k + I] = (a.tau[I] - b.tau[I]) / (2 * dp);
         }
-        for (int k = 0; k < t->nparam; k++) {
+        for (int k = 0; k < qrh_model_nparam(t); k++) {
           const double s = fmax(fabs(gfd[k]), 1e-3 * fabs(p0.energy) / fmax(fabs(m.p[k]), 1.0));
           const double e = fabs(gcs[k] - gfd[k]) / s;
           if (e > 1e-6)
-            fail_msg("%s: dW/d%s complex step %.12g vs FD %.12g", t->name, t->param[k].name,
+            fail_msg("%s: dW/d%s complex step %.12g vs FD %.12g", qrh_model_name(t), qrh_model_param(t, k)->name,
                      gcs[k], gfd[k]);
           w_pw = fmax(w_pw, e);
           const double st = fmax(qrh_max_abs(tfd + 6 * k, 6),
@@ -207,83 +208,46 @@ static void test_every_model_complex_step(void **state) {
           for (int I = 0; I < 6; I++) {
             const double et = fabs(tcs[6 * k + I] - tfd[6 * k + I]) / st;
             if (et > 1e-6)
-              fail_msg("%s: dtau%d/d%s complex step %.12g vs FD %.12g", t->name, I,
-                       t->param[k].name, tcs[6 * k + I], tfd[6 * k + I]);
+              fail_msg("%s: dtau%d/d%s complex step %.12g vs FD %.12g", qrh_model_name(t), I,
+                       qrh_model_param(t, k)->name, tcs[6 * k + I], tfd[6 * k + I]);
             w_pt = fmax(w_pt, et);
           }
         }
       }
     }
-    qrh_reportf(w_tau, "models.%s.ddsdde_vs_complex_step", t->name);
-    qrh_reportf(w_w, "models.%s.stress_vs_complex_step_energy", t->name);
-    qrh_reportf(w_pw, "models.%s.dW_dparam_complex_step_vs_fd", t->name);
-    qrh_reportf(w_pt, "models.%s.dtau_dparam_complex_step_vs_fd", t->name);
+    qrh_reportf(w_tau, "models.%s.ddsdde_vs_complex_step", qrh_model_name(t));
+    qrh_reportf(w_w, "models.%s.stress_vs_complex_step_energy", qrh_model_name(t));
+    qrh_reportf(w_pw, "models.%s.dW_dparam_complex_step_vs_fd", qrh_model_name(t));
+    qrh_reportf(w_pt, "models.%s.dtau_dparam_complex_step_vs_fd", qrh_model_name(t));
   }
 }
 
 /* ---- closed forms (THEORY section 7) ------------------------------------------------ */
-/* Incompressible uniaxial nominal stress P11(l) and simple-shear sigma12(g). */
-static double uni_closed(const qrh_model_type *t, const double *p, double l) {
-  const char *n = t->name;
-  const double i1 = l * l + 2.0 / l, x = i1 - 3.0, f = 2.0 * (l - 1.0 / (l * l));
-  if (!strcmp(n, "neo-hookean") || !strcmp(n, "qr-neo-hookean")) return p[0] / 2 * f;
-  if (!strcmp(n, "mooney-rivlin") || !strcmp(n, "qr-mooney-rivlin"))
-    return f * (p[0] + p[1] / l);
-  if (!strcmp(n, "yeoh")) return f * (p[0] + 2 * p[1] * x + 3 * p[2] * x * x);
-  if (!strcmp(n, "gent")) return f * p[0] / 2 / (1 - x / p[1]);
-  if (!strcmp(n, "demiray")) return f * p[0] / 2 * exp(p[1] * x);
-  int nt = 0, s0 = 0;
-  if (!strncmp(n, "ogden-", 6)) nt = (t->nparam - 1) / 2;
-  if (!strcmp(n, "qr-separable")) nt = 1;
-  if (!strncmp(n, "qr-separable-", 13)) {
-    const int *cfg = (const int *)t->config; /* qrhi_qrsep_config: nterm first */
-    nt = cfg[0];
-    if (nt == 0) return 2 * p[0] * 1.5 * log(l) / l; /* mu sum (ln l_i)^2 */
-  }
-  double s = 0;
-  for (int k = 0; k < nt; k++) {
-    const double mu = p[s0 + 2 * k], a = p[s0 + 2 * k + 1];
-    s += 2 * mu / a * (pow(l, a - 1) - pow(l, -a / 2 - 1));
-  }
-  return s;
-}
-
-static double shear_closed(const qrh_model_type *t, const double *p, double g) {
-  const char *n = t->name;
-  const double x = g * g;
-  if (!strcmp(n, "neo-hookean") || !strcmp(n, "qr-neo-hookean")) return p[0] * g;
-  if (!strcmp(n, "mooney-rivlin") || !strcmp(n, "qr-mooney-rivlin")) return 2 * (p[0] + p[1]) * g;
-  if (!strcmp(n, "yeoh")) return 2 * g * (p[0] + 2 * p[1] * x + 3 * p[2] * x * x);
-  if (!strcmp(n, "gent")) return p[0] * g / (1 - x / p[1]);
-  if (!strcmp(n, "demiray")) return p[0] * g * exp(p[1] * x);
-  if (!strncmp(n, "ogden-", 6)) {
-    const double L = g / 2 + sqrt(1 + g * g / 4);
-    double s = 0;
-    for (int k = 0; k + 1 < t->nparam; k += 2)
-      s += 2 * p[k] / p[k + 1] * (pow(L, p[k + 1]) - pow(L, -p[k + 1])) / (L + 1 / L);
-    return s;
-  }
-  if (!strcmp(n, "qr-separable")) return p[2] * g * exp(p[3] * x);
-  if (!strncmp(n, "qr-separable-", 13)) { /* shear 12 set: W_G' */
-    const int *cfg = (const int *)t->config;
-    const int s0 = cfg[0] == 0 ? 1 : 2 * cfg[0];
-    const double *q = p + s0;
-    if (cfg[1] == 1) return g * (2 * q[0] + 4 * q[1] * x + 6 * q[2] * x * x);
-    return q[0] * g * exp(q[1] * x);
-  }
-  fail_msg("no closed form for %s", n);
-  return 0;
-}
+/* The references are the independent closed-form table of the verification drivers
+ * (verification/closed_forms.c, coded from invariants or principal stretches of the
+ * analytic b, parameters looked up by name): incompressible uniaxial P11(l) and simple
+ * shear sigma12(g). A model without an entry there is listed, not failed; every shipped
+ * model has one (counted below). */
+static const double e1v[3] = {1, 0, 0}, e2v[3] = {0, 1, 0};
 
 static void test_closed_forms(void **state) {
   (void)state;
-  for (int im = 0; qrh_models[im]; im++) {
-    const qrh_model_type *t = qrh_models[im];
+  int nclosed = 0;
+  for (int im = 0; qrh_model_at(im); im++) {
+    const qrh_model_type *t = qrh_model_at(im);
     double p[QRH_MAX_PARAMS];
-    for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+    for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
     double w_exact = 0, w_comp = 0;
     qrh_material m;
     setup_p(&m, t, NULL, p, QRH_VOL_QUADRATIC);
+    double Pc1, sc1[6], Wc1;
+    if (!vf_closed_uniaxial_incompressible(&m, 1.1, &Pc1, NULL) ||
+        !vf_closed_shear(&m, 0.1, e1v, e2v, sc1, &Wc1, NULL)) {
+      printf("MEASURED models.%s.closed_form none (%s)\n", qrh_model_name(t),
+             vf_closed_why(&m, "uniaxial/shear"));
+      continue;
+    }
+    nclosed++;
     /* exact J = 1: P11 = (s11 - s22)/l, sigma12 */
     static const double ls[] = {0.9, 0.95, 1.05, 1.1, 1.2};
     for (int k = 0; k < 5; k++) {
@@ -291,27 +255,29 @@ static void test_closed_forms(void **state) {
       const double F[9] = {l, 0, 0, 0, r, 0, 0, 0, r};
       qrh_point pt;
       eval_ok(&m, F, 0, &pt);
-      const double P = (pt.cauchy[0] - pt.cauchy[1]) / l, Pc = uni_closed(t, p, l);
+      double Pc, sc[6], Wc;
+      assert_true(vf_closed_uniaxial_incompressible(&m, l, &Pc, NULL));
+      const double P = (pt.cauchy[0] - pt.cauchy[1]) / l;
       const double e = fabs(P - Pc) / fabs(Pc);
-      if (e > 1e-12) fail_msg("%s uniaxial l=%g: %.15g vs %.15g", t->name, l, P, Pc);
+      if (e > 1e-12) fail_msg("%s uniaxial l=%g: %.15g vs %.15g", qrh_model_name(t), l, P, Pc);
       w_exact = fmax(w_exact, e);
       const double g = 0.05 + 0.05 * k;
       const double Fs[9] = {1, g, 0, 0, 1, 0, 0, 0, 1};
       eval_ok(&m, Fs, 0, &pt);
-      const double sc = shear_closed(t, p, g);
-      const double es = fabs(pt.cauchy[3] - sc) / fabs(sc);
-      if (es > 1e-12) fail_msg("%s shear g=%g: %.15g vs %.15g", t->name, g, pt.cauchy[3], sc);
+      assert_true(vf_closed_shear(&m, g, e1v, e2v, sc, &Wc, NULL));
+      const double es = fabs(pt.cauchy[3] - sc[3]) / fabs(sc[3]);
+      if (es > 1e-12) fail_msg("%s shear g=%g: %.15g vs %.15g", qrh_model_name(t), g, pt.cauchy[3], sc[3]);
       w_exact = fmax(w_exact, es);
     }
     /* compressible uniaxial with large kappa: sigma22 = 0 by bisection on the lateral
      * stretch */
     double mumax = 0;
-    for (int k = 0; k < t->nparam - 1; k++)
-      if (!strcmp(t->param[k].unit, "kPa")) mumax = fmax(mumax, fabs(p[k]));
+    for (int k = 0; k < qrh_model_nparam(t) - 1; k++)
+      if (!strcmp(qrh_model_param(t, k)->unit, "kPa")) mumax = fmax(mumax, fabs(p[k]));
     const double kappa = 1e6 * mumax;
     double pk[QRH_MAX_PARAMS];
     memcpy(pk, p, sizeof pk);
-    pk[t->nparam - 1] = kappa;
+    pk[qrh_model_nparam(t) - 1] = kappa;
     qrh_material mk;
     setup_p(&mk, t, NULL, pk, QRH_VOL_QUADRATIC);
     for (int k = 0; k < 5; k++) {
@@ -326,16 +292,19 @@ static void test_closed_forms(void **state) {
       }
       const double tt = 0.5 * (lo + hi), F[9] = {l, 0, 0, 0, tt, 0, 0, 0, tt};
       eval_ok(&mk, F, 0, &pt);
-      const double P = pt.J * pt.cauchy[0] / l, Pc = uni_closed(t, p, l);
+      double Pc;
+      assert_true(vf_closed_uniaxial_incompressible(&m, l, &Pc, NULL));
+      const double P = pt.J * pt.cauchy[0] / l;
       const double e = fabs(P - Pc) / fabs(Pc);
       if (e > 20 * mumax / kappa)
-        fail_msg("%s compressible uniaxial l=%g: %.12g vs %.12g (tol 20 mu/kappa)", t->name, l, P,
+        fail_msg("%s compressible uniaxial l=%g: %.12g vs %.12g (tol 20 mu/kappa)", qrh_model_name(t), l, P,
                  Pc);
       w_comp = fmax(w_comp, e);
     }
-    qrh_reportf(w_exact, "models.%s.closed_form_exact_J1", t->name);
-    qrh_reportf(w_comp, "models.%s.closed_form_uniaxial_kappa_1e6mu", t->name);
+    qrh_reportf(w_exact, "models.%s.closed_form_exact_J1", qrh_model_name(t));
+    qrh_reportf(w_comp, "models.%s.closed_form_uniaxial_kappa_1e6mu", qrh_model_name(t));
   }
+  assert_true(nclosed >= 18); /* every model shipped with 0.2 has a closed form */
 }
 
 /* ---- QR models vs classical counterparts: 1000 random F, every case ---------------- */
@@ -347,7 +316,7 @@ static void compare_models(const char *qrname, const char *clname, const double 
   assert_int_equal(qrh_material_init(&mc, clname, NULL, p, np, &e), QRH_OK);
   for (int ic = 0; ic < QRH_NCASES; ic++) {
     qrh_material mq;
-    assert_int_equal(qrh_material_init(&mq, qrname, qrh_case_table[ic].id, p, np, &e), QRH_OK);
+    assert_int_equal(qrh_material_init(&mq, qrname, qrh_case_at(ic)->id, p, np, &e), QRH_OK);
     for (int n = 0; n < 1000; n++) {
       const int vol = n % QRH_NVOL;
       mq.vol = mc.vol = vol;
@@ -483,8 +452,8 @@ static void test_ogden_equal_stretches(void **state) {
   const double hc = 1e-30;
   for (int s = 0; s < 8; s++) {
     og18.vol = s % QRH_NVOL;
-    qrhi_material_cx mc;
-    qrhi_material_cx_from(&og18, NULL, &mc);
+    qrh_cx mc[QRH_MAX_PARAMS];
+    qrh_test_cx_params(&og18, NULL, mc);
     qrh_point a;
     eval_ok(&og18, states[s], QRH_WANT_DDSDDE, &a);
     double col[36];
@@ -494,7 +463,7 @@ static void test_ogden_equal_stretches(void **state) {
       qrh_cx Fc[9];
       for (int k = 0; k < 9; k++) Fc[k] = states[s][k] + hc * (Fd[k] - states[s][k]) * _Complex_I;
       qrhi_point_cx y;
-      assert_int_equal(qrhi_eval_cx(&mc, Fc, 0, &y, NULL), QRH_OK);
+      assert_int_equal(qrhi_eval_cx(&og18, mc, Fc, 0, &y, NULL), QRH_OK);
       for (int I = 0; I < 6; I++) col[6 * I + K] = cimag(y.tau[I]) / hc / a.J;
     }
     w_cs = fmax(w_cs, qrh_assert_close_array(col, a.ddsdde, 36, 0, 1e-11, "ogden cs equal"));
@@ -538,9 +507,9 @@ static void test_ogden_rotated_equal_stretches(void **state) {
   for (int mi = 0; mi < 3; mi++) {
     const qrh_model_type *t = qrh_model_find(names[mi]);
     double p[QRH_MAX_PARAMS];
-    for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+    for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
     qrh_material m;
-    assert_int_equal(qrh_material_setup(&m, t, NULL, p, t->nparam, NULL), QRH_OK);
+    assert_int_equal(qrh_material_setup(&m, t, NULL, p, qrh_model_nparam(t), NULL), QRH_OK);
     for (int it = 0; it < 4000; it++) {
       double Q0[9], Q1[9], T[9], F[9];
       qrh_rng_rotation(&rng, Q0);
@@ -614,31 +583,31 @@ static void test_registry(void **state) {
   int n = qrh_model_count();
   assert_true(n >= 18);
   for (int a = 0; a < n; a++) {
-    const qrh_model_type *t = qrh_models[a];
-    for (const char *c = t->name; *c; c++)
+    const qrh_model_type *t = qrh_model_at(a);
+    for (const char *c = qrh_model_name(t); *c; c++)
       assert_true((*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') || *c == '-');
-    if (t->kind == QRH_KIND_DIRECT) assert_true(t->id >= 1 && t->id <= 19);
-    else if (!strncmp(t->name, "qr-separable", 12)) assert_true(t->id >= 30 && t->id <= 49);
-    else assert_true(t->id >= 20 && t->id <= 29);
-    assert_ptr_equal(qrh_model_by_id(t->id), t);
-    assert_ptr_equal(qrh_model_find(t->name), t);
-    assert_string_equal(t->param[t->nparam - 1].name, "kappa");
-    assert_non_null(t->kind == QRH_KIND_QR ? (const void *)t->energy_cx
-                                           : (const void *)t->response_cx);
+    /* id ranges by route: classical 1-19, QR-separable 30-49, other QR 20-29 */
+    if (!qrh_model_uses_case(t)) assert_true(qrh_model_id(t) >= 1 && qrh_model_id(t) <= 19);
+    else if (t->route == QRH_ROUTE_QR_SEPARABLE) assert_true(qrh_model_id(t) >= 30 && qrh_model_id(t) <= 49);
+    else assert_true(qrh_model_id(t) >= 20 && qrh_model_id(t) <= 29);
+    assert_ptr_equal(qrh_model_by_id(qrh_model_id(t)), t);
+    assert_ptr_equal(qrh_model_find(qrh_model_name(t)), t);
+    assert_string_equal(qrh_model_param(t, qrh_model_nparam(t) - 1)->name, "kappa");
+    assert_true(qrhi_model_has_cx(t)); /* every shipped model has its complex instance */
     for (int b = a + 1; b < n; b++) {
-      assert_int_not_equal(t->id, qrh_models[b]->id);
-      assert_string_not_equal(t->name, qrh_models[b]->name);
+      assert_int_not_equal(qrh_model_id(t), qrh_model_id(qrh_model_at(b)));
+      assert_string_not_equal(qrh_model_name(t), qrh_model_name(qrh_model_at(b)));
     }
   }
   /* fixed by issues 2/3: names and parameter orders the fitting and UMAT layers use */
   const qrh_model_type *o = qrh_model_find("ogden-1");
   assert_non_null(o);
-  assert_string_equal(o->param[0].name, "mu");
-  assert_string_equal(o->param[1].name, "alpha");
+  assert_string_equal(qrh_model_param(o, 0)->name, "mu");
+  assert_string_equal(qrh_model_param(o, 1)->name, "alpha");
   const qrh_model_type *s = qrh_model_find("qr-separable");
-  assert_int_equal(s->id, 30);
+  assert_int_equal(qrh_model_id(s), 30);
   const char *ord[5] = {"mu", "alpha", "mu_s", "beta", "kappa"};
-  for (int k = 0; k < 5; k++) assert_string_equal(s->param[k].name, ord[k]);
+  for (int k = 0; k < 5; k++) assert_string_equal(qrh_model_param(s, k)->name, ord[k]);
 }
 
 /* ---- CLI ------------------------------------------------------------------------------ */
@@ -659,7 +628,7 @@ static void test_cli_describe(void **state) {
   static char out[65536];
   int st = run_cli("models", out, sizeof out);
   assert_int_equal(st, 0);
-  for (int k = 0; qrh_models[k]; k++) assert_non_null(strstr(out, qrh_models[k]->name));
+  for (int k = 0; qrh_model_at(k); k++) assert_non_null(strstr(out, qrh_model_name(qrh_model_at(k))));
   st = run_cli("models --describe qr-separable-aniso", out, sizeof out);
   assert_int_equal(st, 0);
   assert_non_null(strstr(out, "anisotropic"));
@@ -679,9 +648,9 @@ static void test_cli_describe(void **state) {
   assert_int_not_equal(st, 0);
   assert_non_null(strstr(out, "jm"));
   /* eval works for every model with its example parameters */
-  for (int k = 0; qrh_models[k]; k++) {
+  for (int k = 0; qrh_model_at(k); k++) {
     char a[128];
-    snprintf(a, sizeof a, "eval --model %s --F 1.1,0.05,0,0,0.95,0.02,0,0,1", qrh_models[k]->name);
+    snprintf(a, sizeof a, "eval --model %s --F 1.1,0.05,0,0,0.95,0.02,0,0,1", qrh_model_name(qrh_model_at(k)));
     st = run_cli(a, out, sizeof out);
     if (st != 0) fail_msg("qrhyper %s -> %d: %s", a, st, out);
   }

@@ -60,14 +60,14 @@ static void *worker(void *arg) {
 static void setup_materials(void) {
   static const char *const cases[] = {"I.1", "I.7", "II.9", "II.24"};
   nmat = 0;
-  for (int mi = 0; qrh_models[mi]; mi++) {
-    const qrh_model_type *t = qrh_models[mi];
+  for (int mi = 0; qrh_model_at(mi); mi++) {
+    const qrh_model_type *t = qrh_model_at(mi);
     double p[QRH_MAX_PARAMS];
-    for (int k = 0; k < t->nparam; k++) p[k] = t->param[k].example;
+    for (int k = 0; k < qrh_model_nparam(t); k++) p[k] = qrh_model_param(t, k)->example;
     for (int ci = 0; ci < 4 && nmat + 2 <= NMAT_MAX; ci++) {
       qrh_error e;
       qrh_material *m = &mats[nmat];
-      assert_int_equal(qrh_material_setup(m, t, qrh_case_find(cases[ci]), p, t->nparam, &e), QRH_OK);
+      assert_int_equal(qrh_material_setup(m, t, qrh_case_find(cases[ci]), p, qrh_model_nparam(t), &e), QRH_OK);
       if (ci == 1) assert_int_equal(qrh_material_set_qr_method(m, QRH_QR_LAPACK, &e), QRH_OK);
       if (ci == 2) {
         const double a[3] = {0.3, 1, 0.2}, b[3] = {1, 0, 1};

@@ -1,4 +1,4 @@
-/* test_umat.c - the Abaqus UMAT ABI adapter (src/umat.c, include/qrh_umat.h) against the
+/* test_umat.c - the Abaqus UMAT ABI adapter (src/abaqus/umat.c, props.c, report.c) against the
  * C API: NTENS 6 / 4 / 3 (plane stress), the total-Lagrangian convention, PROPS decoding
  * errors, NaN / J <= 0 handling, guard cells around every array, threads, report-once.
  *
@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include "qrh_test.h"
-#include "qrh_umat.h"
+#include "qrh_internal.h"
 
 #define TOL_SAME (4 * DBL_EPSILON)
 #define GUARD 8
@@ -127,11 +127,11 @@ static double compare(const call_t *c, const int *map, const double s[6], const 
  * and a volumetric function. */
 static void material_of(const qrh_model_type *t, int k, qrh_material *m) {
   double p[QRH_MAX_PARAMS];
-  for (int j = 0; j < t->nparam; j++) p[j] = t->param[j].example;
+  for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
   const qrh_case *kase = (k % 3 == 1) ? qrh_case_by_code(205) : (k % 3 == 2) ? qrh_case_by_code(108) : NULL;
   qrh_error e;
-  if (qrh_material_setup(m, t, kase, p, t->nparam, &e)) fail_msg("%s: %s", t->name, e.msg);
-  if (k % 2 == 1 && t->uses_vol) qrh_material_set_vol(m, QRH_VOL_LOG, NULL);
+  if (qrh_material_setup(m, t, kase, p, qrh_model_nparam(t), &e)) fail_msg("%s: %s", qrh_model_name(t), e.msg);
+  if (k % 2 == 1) qrh_material_set_vol(m, QRH_VOL_LOG, NULL);
   if (k >= 2) {
     const double a[3] = {1, 0.3, -0.2}, b[3] = {0.1, 1, 0.4};
     qrh_material_set_axes(m, a, b, NULL);
@@ -143,7 +143,7 @@ static void material_of(const qrh_model_type *t, int k, qrh_material *m) {
   qrh_error e2;
   if (qrh_umat_props_encode(m, 0, props, 64, &n, &e2) ||
       qrh_umat_props_decode(props, n, m, &mode, &e2))
-    fail_msg("%s: round trip: %s", t->name, e2.msg);
+    fail_msg("%s: round trip: %s", qrh_model_name(t), e2.msg);
 }
 
 static void random_F(qrh_rng *r, double F[9]) { qrh_rng_deformation(r, 0.7, 1.4, F); }
@@ -152,10 +152,10 @@ static void test_nlgeom_ntens6_and_4(void **state) {
   (void)state;
   qrh_rng r = {11};
   double worst = 0;
-  for (int im = 0; qrh_models[im]; im++) {
+  for (int im = 0; qrh_model_at(im); im++) {
     for (int k = 0; k < 4; k++) {
       qrh_material m;
-      material_of(qrh_models[im], k, &m);
+      material_of(qrh_model_at(im), k, &m);
       for (int rep = 0; rep < 5; rep++) {
         double F[9];
         random_F(&r, F);
@@ -201,10 +201,10 @@ static void test_nlgeom_ntens6_and_4(void **state) {
 static void test_plane_stress(void **state) {
   (void)state;
   qrh_rng r = {12};
-  for (int im = 0; qrh_models[im]; im++) {
+  for (int im = 0; qrh_model_at(im); im++) {
     for (int k = 0; k < 2; k++) { /* no axes: the 3 direction must stay decoupled */
       qrh_material m;
-      material_of(qrh_models[im], k, &m);
+      material_of(qrh_model_at(im), k, &m);
       for (int rep = 0; rep < 4; rep++) {
         const double F[9] = {qrh_rng_uniform(&r, 0.8, 1.3), qrh_rng_uniform(&r, -0.3, 0.3), 0,
                              qrh_rng_uniform(&r, -0.3, 0.3), qrh_rng_uniform(&r, 0.8, 1.3), 0,
@@ -224,7 +224,7 @@ static void test_plane_stress(void **state) {
         qrh_error e;
         if (qrh_eval(&m, G, QRH_WANT_DDSDDE, &pt, &e)) fail_msg("%s", e.msg);
         const double smax = qrh_max_abs(pt.cauchy, 6);
-        qrh_assert_close(pt.cauchy[2], 0.0, 0, 1e-10 * smax, "%s: sigma33 at converged F33", m.type->name);
+        qrh_assert_close(pt.cauchy[2], 0.0, 0, 1e-10 * smax, "%s: sigma33 at converged F33", qrh_model_name(m.type));
         double t[36];
         for (int a = 0; a < 6; a++)
           for (int b = 0; b < 6; b++)
@@ -250,7 +250,7 @@ static void test_plane_stress(void **state) {
         for (int a = 0; a < 3; a++) { /* d tau / J against DDSDDE(:,1) + spin-free: W = 0 */
           double fd = (sp[a] - sm[a]) / (2 * h) / J;
           qrh_assert_close(fd, c.ddsdde[a], 1e-6, 1e-7 * qrh_max_abs(c.ddsdde, 9),
-                           "%s: plane-stress tangent column 11, row %d", m.type->name, a);
+                           "%s: plane-stress tangent column 11, row %d", qrh_model_name(m.type), a);
         }
       }
     }
@@ -261,10 +261,10 @@ static void test_total_lagrangian(void **state) {
   (void)state;
   qrh_rng r = {13};
   double worst = 0;
-  for (int im = 0; qrh_models[im]; im++) {
+  for (int im = 0; qrh_model_at(im); im++) {
     for (int k = 0; k < 4; k++) {
       qrh_material m;
-      material_of(qrh_models[im], k, &m);
+      material_of(qrh_model_at(im), k, &m);
       for (int rep = 0; rep < 5; rep++) {
         double F[9];
         random_F(&r, F);
@@ -392,7 +392,7 @@ static void test_props_errors(void **state) {
   check_guards(&c);
   /* round trip */
   assert_int_equal(qrh_umat_props_decode(c.props, c.nprops, &d, &mode, &e), 0);
-  assert_int_equal(d.type->id, m.type->id);
+  assert_int_equal(qrh_model_id(d.type), qrh_model_id(m.type));
   assert_int_equal(d.has_axes, 1);
   for (int k = 0; k < 9; k++) qrh_assert_close(d.axes[k], m.axes[k], 0, 2 * DBL_EPSILON, "axes");
 }
@@ -469,9 +469,9 @@ static void test_threads(void **state) {
   static worker_t w[4];
   qrh_rng r = {14};
   for (int p = 0; p < NPTS; p++) random_F(&r, job.F[p]);
-  for (int im = 0; qrh_models[im]; im++) {
+  for (int im = 0; qrh_model_at(im); im++) {
     qrh_material m;
-    material_of(qrh_models[im], 3, &m);
+    material_of(qrh_model_at(im), 3, &m);
     call_t c;
     encode(&c, &m, 0);
     job.props = c.props;

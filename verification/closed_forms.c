@@ -35,7 +35,7 @@ static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
 
 /* Parameter by name; sets *ok = 0 when absent. */
 static double par(const qrh_material *m, const char *name, int *ok) {
-  int i = qrh_param_index(m->type, name);
+  int i = qrh_model_param_index(m->type, name);
   if (i < 0) {
     *ok = 0;
     return 0;
@@ -250,7 +250,7 @@ static int qrsep_shear(const qrh_material *m, int c, double g, double *Wc, doubl
   return 1;
 }
 
-static int is_ogden(const qrh_material *m) { return strncmp(m->type->name, "ogden", 5) == 0; }
+static int is_ogden(const qrh_material *m) { return strncmp(qrh_model_name(m->type), "ogden", 5) == 0; }
 
 enum { CF_NONE = 0, CF_INV, CF_OGDEN, CF_QRSEP };
 typedef struct cf_entry {
@@ -287,8 +287,8 @@ static const cf_entry *lookup(const qrh_material *m) {
   if (!m || !m->type) return NULL;
   for (size_t k = 0; k < sizeof table / sizeof table[0]; k++) {
     int hit = table[k].kind == CF_OGDEN    ? is_ogden(m)
-              : table[k].kind == CF_QRSEP ? strncmp(m->type->name, "qr-separable", 12) == 0
-                                          : strcmp(m->type->name, table[k].name) == 0;
+              : table[k].kind == CF_QRSEP ? strncmp(qrh_model_name(m->type), "qr-separable", 12) == 0
+                                          : strcmp(qrh_model_name(m->type), table[k].name) == 0;
     if (hit)
       return &table[k];
   }
@@ -300,10 +300,10 @@ const char *vf_closed_why(const qrh_material *m, const char *what) {
   const cf_entry *e = lookup(m);
   if (!e)
     snprintf(buf, sizeof buf, "no closed form for model %s (not in the closed-form table)",
-             m && m->type ? m->type->name : "?");
+             m && m->type ? qrh_model_name(m->type) : "?");
   else
     snprintf(buf, sizeof buf, "no closed form for model %s in %s (parameters not named as "
-             "expected, direction not aligned, or material axes set)", m->type->name, what);
+             "expected, direction not aligned, or material axes set)", qrh_model_name(m->type), what);
   return buf;
 }
 

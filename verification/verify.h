@@ -5,8 +5,8 @@
 
 #include <stdio.h>
 
-#include "qrhyper.h"
-#include "qrh_driver.h"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
 
 /* ---- closed forms (verification/closed_forms.c; pure, library headers only) ---- */
 

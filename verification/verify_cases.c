@@ -31,10 +31,10 @@ static const char *const dname[ND] = {"triaxial", "shear12", "shear21", "general
 
 /* Predicted group key of a case under deformation d. */
 static int predicted_key(int d, const qrh_case *c) {
-  qrh_case_shape s = qrh_case_shape_of(c);
+  qrh_case_shape s = qrhi_case_shape_of(c);
   if (d == 0) return 0;
   if (d == 1 || d == 2) return s.right[0];
-  return (int)(qrh_case_class(c) - qrh_case_table); /* class representative index */
+  return (int)(qrh_case_class(c) - qrh_case_at(0)); /* class representative index */
 }
 
 static double rdist(const double *a, const double *b, double ss, double sw) {
@@ -65,8 +65,8 @@ int vf_cases(int argc, char **argv) {
   int st = cli_material(CMD, ac, av, &base);
   free(av);
   if (st) return 2;
-  if (base.type->kind != QRH_KIND_QR)
-    return cli_fail(CMD, "model %s is not a QR model: the case does not matter for it", base.type->name);
+  if (!qrh_model_uses_case(base.type))
+    return cli_fail(CMD, "model %s is not a QR model: the case does not matter for it", qrh_model_name(base.type));
   double a[3] = {1.2, 0.9, 0.95}, k = 0.3, tol_same = 64 * DBL_EPSILON, tol_diff = 1e-8;
   double Fg[9] = {1.1, 0.2, 0.15, 0.05, 0.95, 0.25, 0.1, -0.1, 1.05};
   int n;
@@ -99,13 +99,13 @@ int vf_cases(int argc, char **argv) {
     for (int c = 0; c < QRH_NCASES; c++) {
       qrh_material m;
       qrh_error e;
-      if (qrh_material_setup(&m, base.type, &qrh_case_table[c], base.p, base.nparam, &e))
+      if (qrh_material_setup(&m, base.type, qrh_case_at(c), base.p, base.nparam, &e))
         return cli_fail(CMD, "%s", e.msg);
       m.vol = base.vol;
       m.qr_method = base.qr_method;
       qrh_point pt;
       if (qrh_eval(&m, F[d], 0, &pt, &e))
-        return cli_fail(CMD, "%s, case %s: %s", dname[d], qrh_case_table[c].id, e.msg);
+        return cli_fail(CMD, "%s, case %s: %s", dname[d], qrh_case_at(c)->id, e.msg);
       memcpy(resp[d][c], pt.cauchy, 6 * sizeof(double));
       resp[d][c][6] = pt.energy;
       for (int K = 0; K < 6; K++) ss[d] = fmax(ss[d], fabs(pt.cauchy[K]));
@@ -132,7 +132,7 @@ int vf_cases(int argc, char **argv) {
       }
     }
   }
-  printf("# qrhyper verify cases: model %s, vol %s, params", base.type->name, qrh_vol_name(base.vol));
+  printf("# qrhyper verify cases: model %s, vol %s, params", qrh_model_name(base.type), qrh_vol_name(base.vol));
   vf_print_params(&base);
   printf("\n# triaxial F = diag(%g, %g, %g); shear12 F = I + %g e1(x)e2; shear21 F = I + %g e2(x)e1;\n"
          "# general F = [%g %g %g; %g %g %g; %g %g %g]\n", a[0], a[1], a[2], k, k, Fg[0], Fg[1],
@@ -143,8 +143,8 @@ int vf_cases(int argc, char **argv) {
          "case", "factors", "class", "r r r b", "tri s11", "grp", "sh12 s11", "sh12 s12", "sh12 W",
          "grp", "sh21 s11", "sh21 s12", "sh21 W", "grp", "gen W", "gen s13", "grp");
   for (int c = 0; c < QRH_NCASES; c++) {
-    const qrh_case *cs = &qrh_case_table[c];
-    qrh_case_shape sh = qrh_case_shape_of(cs);
+    const qrh_case *cs = qrh_case_at(c);
+    qrh_case_shape sh = qrhi_case_shape_of(cs);
     char fb[64];
     printf(" %-6s %-14s %-6s %d %d %d %d | %12.5e  %c  | %12.5e %12.5e %12.5e  %c  | %12.5e %12.5e %12.5e  %c  | %12.5e %12.5e  %c\n",
            cs->id, qrh_case_factors_text(cs, fb, sizeof fb), qrh_case_class(cs)->id, sh.right[0],
@@ -157,16 +157,16 @@ int vf_cases(int argc, char **argv) {
     double within = 0, across = INFINITY, cls_within = 0;
     int mism = 0, ambiguous = 0, npred = 0, seen[QRH_NCASES] = {0};
     for (int c = 0; c < QRH_NCASES; c++) {
-      int kc = predicted_key(d, &qrh_case_table[c]);
+      int kc = predicted_key(d, qrh_case_at(c));
       if (!seen[kc]) npred++;
       seen[kc] = 1;
       for (int c2 = c + 1; c2 < QRH_NCASES; c2++) {
         double dist = rdist(resp[d][c], resp[d][c2], ss[d], sw[d]);
-        int same_pred = kc == predicted_key(d, &qrh_case_table[c2]);
+        int same_pred = kc == predicted_key(d, qrh_case_at(c2));
         int same_found = grp[d][c] == grp[d][c2];
         if (same_pred) within = fmax(within, dist);
         else across = fmin(across, dist);
-        if (qrh_case_class(&qrh_case_table[c]) == qrh_case_class(&qrh_case_table[c2]))
+        if (qrh_case_class(qrh_case_at(c)) == qrh_case_class(qrh_case_at(c2)))
           cls_within = fmax(cls_within, dist);
         if (same_pred != same_found) mism++;
         if (dist > tol_same && dist < tol_diff) ambiguous++;
@@ -191,12 +191,12 @@ int vf_cases(int argc, char **argv) {
     if (!f) return 2;
     fprintf(f, "# qrhyper verify cases, model %s\n# columns: index case class then, per deformation "
             "(triaxial shear12 shear21 general): s11 s22 s33 s12 s13 s23 W group; then for general: "
-            "(x - mean)/|mean| over the 36 cases of s11 s12 s13 W\n", base.type->name);
+            "(x - mean)/|mean| over the 36 cases of s11 s12 s13 W\n", qrh_model_name(base.type));
     double mean[NR] = {0};
     for (int c = 0; c < QRH_NCASES; c++)
       for (int r = 0; r < NR; r++) mean[r] += resp[3][c][r] / QRH_NCASES;
     for (int c = 0; c < QRH_NCASES; c++) {
-      fprintf(f, "%d %s %s", c + 1, qrh_case_table[c].id, qrh_case_class(&qrh_case_table[c])->id);
+      fprintf(f, "%d %s %s", c + 1, qrh_case_at(c)->id, qrh_case_class(qrh_case_at(c))->id);
       for (int d = 0; d < ND; d++) {
         for (int r = 0; r < NR; r++) fprintf(f, " %.17g", resp[d][c][r]);
         fprintf(f, " %d", grp[d][c]);
@@ -214,7 +214,7 @@ int vf_cases(int argc, char **argv) {
     fprintf(g, "set terminal pngcairo size 1500,900 noenhanced font 'Sans,10'\nset output '%s.png'\n"
             "set multiplot layout 2,2 title '36 decomposition cases, %s: responses per case (x: case)'\n"
             "set grid\nset key outside right\nset xtics rotate by 90 font ',8'\nset xrange [0:37]\n",
-            o.name, base.type->name);
+            o.name, qrh_model_name(base.type));
     fprintf(g, "set title 'triaxial (all cases equal)'\nplot '%s.dat' u 1:4:xtic(2) w lp pt 7 t 'sigma11', "
             "'' u 1:5 w lp pt 6 t 'sigma22', '' u 1:10 w lp pt 5 t 'W'\n", o.name);
     fprintf(g, "set title 'shear12 F = I + k e1(x)e2'\nplot '%s.dat' u 1:12:xtic(2) w lp pt 7 t 'sigma11', "

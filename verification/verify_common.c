@@ -180,7 +180,7 @@ int vf_copy_refs(const char *cmd, const vf_out *o, int argc, char **argv, const 
 }
 
 void vf_print_params(const qrh_material *m) {
-  for (int k = 0; k < m->nparam; k++) printf(" %s=%g", m->type->param[k].name, m->p[k]);
+  for (int k = 0; k < m->nparam; k++) printf(" %s=%g", qrh_model_param(m->type, k)->name, m->p[k]);
 }
 
 void vf_path_errors(double *rows, int n, int ncol, int s, int cf, int nref, int w, int cfw,

@@ -1,6 +1,6 @@
 /* verify_mixed.c - `qrhyper verify mixed FILE`: a mixed-boundary material-point test
  * described by a text file (format: verification/README.md), solved by qrh_mixed_solve
- * (include/qrh_driver.h). Prints per step F, sigma, J, W, the Newton iteration count and
+ * (qrhyper.h, qrh_mixed_solve). Prints per step F, sigma, J, W, the Newton iteration count and
  * residuals; checks the convergence requirements, analytic references and expected values
  * the file states; writes a table, the Newton history and a gnuplot picture with --out. */
 #include <ctype.h>
@@ -407,7 +407,7 @@ static int on_step(const qrh_mixed_step *s, void *ctx) {
   r[17] = s->pt.J;
   r[18] = s->pt.energy;
   /* nominal (1st Piola-Kirchhoff) P = J sigma F^-T */
-  double Fi[9], Fd = qrh_det3(s->F), sg[9];
+  double Fi[9], Fd = qrhi_det3(s->F), sg[9];
   static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
   const double *a = s->F;
   double c[9] = {a[4] * a[8] - a[5] * a[7], a[2] * a[7] - a[1] * a[8], a[1] * a[5] - a[2] * a[4],
@@ -463,15 +463,15 @@ int vf_mixed(int argc, char **argv) {
   const qrh_model_type *type = qrh_model_find(T.model);
   if (!type) return cli_fail(CMD, "%s: unknown model '%s' (see `qrhyper models`)", file, T.model);
   double p[QRH_MAX_PARAMS];
-  int np = type->nparam;
-  for (int k = 0; k < np; k++) p[k] = type->param[k].example;
+  int np = qrh_model_nparam(type);
+  for (int k = 0; k < np; k++) p[k] = qrh_model_param(type, k)->example;
   if (T.have_params) {
     np = T.np;
     memcpy(p, T.p, sizeof(double) * (size_t)np);
   }
   for (int q = 0; q < T.nnamed; q++) {
-    int i = qrh_param_index(type, T.pname[q]);
-    if (i < 0 || i >= np) return cli_fail(CMD, "%s: model %s has no parameter '%s'", file, type->name, T.pname[q]);
+    int i = qrh_model_param_index(type, T.pname[q]);
+    if (i < 0 || i >= np) return cli_fail(CMD, "%s: model %s has no parameter '%s'", file, qrh_model_name(type), T.pname[q]);
     p[i] = T.pval[q];
   }
   const qrh_case *kase = NULL;
@@ -547,7 +547,7 @@ int vf_mixed(int argc, char **argv) {
 
   /* header */
   printf("# qrhyper verify mixed %s%s%s\n# model %s, case %s, vol %s, params", file, T.title[0] ? ": " : "",
-         T.title, m.type->name, m.kase->id, qrh_vol_name(m.vol));
+         T.title, qrh_model_name(m.type), m.kase->id, qrh_vol_name(m.vol));
   vf_print_params(&m);
   printf("\n# convention %s; prescribed F:", T.convention ? "symmetric (F = U)" : "upper (every F_ij independent)");
   for (int c = 0; c < 9; c++)
@@ -740,7 +740,7 @@ int vf_mixed(int argc, char **argv) {
     fprintf(f, "# qrhyper verify mixed %s, model %s, case %s\n# columns: step t F11 F12 F13 F21 F22 F23 F31 F32 "
             "F33 S11 S22 S33 S12 S13 S23 J W P11 P12 P13 P21 P22 P23 P31 P32 P33 iterations res0 resN order tol "
             "scale stagnated quad | ref_a ref_S11 ref_S22 ref_S33 ref_S12 ref_S13 ref_S23 ref_P11_incompressible\n",
-            file, m.type->name, m.kase->id);
+            file, qrh_model_name(m.type), m.kase->id);
     for (int q = 0; q < R.nrow; q++) {
       for (int c = 0; c < 36; c++) fprintf(f, "%s%.17g", c ? " " : "", R.rows[(size_t)q * NRC + c]);
       for (int c = 0; c < 8; c++) fprintf(f, " %.17g", ref[(size_t)q * 12 + c]);
@@ -764,7 +764,7 @@ int vf_mixed(int argc, char **argv) {
     int xc = xcol + 1; /* gnuplot columns are 1-based */
     fprintf(g, "set terminal pngcairo size 1650,520 noenhanced font 'Sans,10'\nset output '%s.png'\n"
             "set multiplot layout 1,3 title 'mixed-boundary test %s: %s (%s, case %s)'\nset grid\nset key below maxrows 3\n",
-            o.name, defname, T.title, m.type->name, m.kase->id);
+            o.name, defname, T.title, qrh_model_name(m.type), m.kase->id);
     /* panel 1: stresses */
     fprintf(g, "set xlabel '%s'\nset ylabel 'stress'\nplot", xname);
     int first = 1;

@@ -68,7 +68,7 @@ int vf_shear(int argc, char **argv) {
   double wv[3] = {mv[1] * nv[2] - mv[2] * nv[1], mv[2] * nv[0] - mv[0] * nv[2],
                   mv[0] * nv[1] - mv[1] * nv[0]};
   int ai = axis_of(mv), aj = axis_of(nv);
-  int aligned = m.type->kind == QRH_KIND_QR && !m.has_axes && ai >= 0 && aj >= 0 && ai < aj;
+  int aligned = qrh_model_uses_case(m.type) && !m.has_axes && ai >= 0 && aj >= 0 && ai < aj;
   int comp = aligned ? ((ai == 0 && aj == 1) ? 0 : (ai == 0 ? 1 : 2)) : -1;
 
   double *rows = calloc((size_t)(nsteps + 1) * NCOL, sizeof(double));
@@ -76,8 +76,8 @@ int vf_shear(int argc, char **argv) {
   const char *formula = NULL;
   double cfs[6], cfW;
   int have_cf = vf_closed_shear(&m, 0.1, mv, nv, cfs, &cfW, &formula);
-  printf("# qrhyper verify shear: model %s, case %s, vol %s, params", m.type->name,
-         m.type->kind == QRH_KIND_QR ? m.kase->id : "none (isotropic)", qrh_vol_name(m.vol));
+  printf("# qrhyper verify shear: model %s, case %s, vol %s, params", qrh_model_name(m.type),
+         qrh_model_uses_case(m.type) ? m.kase->id : "none (isotropic)", qrh_vol_name(m.vol));
   vf_print_params(&m);
   printf("\n# path: F = I + k m(x)n, m = (%g, %g, %g), n = (%g, %g, %g), k = 0 .. %g, %d steps\n",
          mv[0], mv[1], mv[2], nv[0], nv[1], nv[2], kend, nsteps);
@@ -142,7 +142,7 @@ int vf_shear(int argc, char **argv) {
     snprintf(header, sizeof header,
              "# qrhyper verify shear, model %s, case %s\n# columns: k s11 s22 s33 s12 s13 s23 s_mn N1 N2 "
              "W J l1 l2 l3 g12 g13 g23 err_s err_W cf_s11 cf_s22 cf_s33 cf_s12 cf_s13 cf_s23 cf_W "
-             "cf_s_mn cf_N1 cf_N2\n", m.type->name, m.kase->id);
+             "cf_s_mn cf_N1 cf_N2\n", qrh_model_name(m.type), m.kase->id);
     const char *refs[VF_MAX_REFS];
     char refbase[VF_MAX_REFS][256];
     int nref = 0;
@@ -155,7 +155,7 @@ int vf_shear(int argc, char **argv) {
     fprintf(g, "set terminal pngcairo size 1400,560 noenhanced font 'Sans,10'\nset output '%s.png'\n"
             "set multiplot layout 1,2 title 'simple shear F = I + k m(x)n: %s, case %s'\nset grid\n"
             "set key left top\nset xlabel 'amount of shear k'\nset ylabel 'shear stress m.sigma.n (= nominal P_mn)'\n",
-            o.name, m.type->name, m.kase->id);
+            o.name, qrh_model_name(m.type), m.kase->id);
     fprintf(g, "plot '%s.dat' u 1:8 w l lw 2 t 'qrhyper'", o.name);
     if (have_cf) fprintf(g, ", '' u 1:28 w p pt 6 t 'closed form'");
     for (int q = 0; q < nref; q++)

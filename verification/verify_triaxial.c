@@ -52,8 +52,8 @@ int vf_triaxial(int argc, char **argv) {
   double cfs[6], cfW;
   double probe[3] = {1, 1, 1};
   int have_cf = vf_closed_triaxial(&m, probe, cfs, &cfW, &formula);
-  printf("# qrhyper verify triaxial: model %s, case %s, vol %s, params", m.type->name,
-         m.type->kind == QRH_KIND_QR ? m.kase->id : "none (isotropic)", qrh_vol_name(m.vol));
+  printf("# qrhyper verify triaxial: model %s, case %s, vol %s, params", qrh_model_name(m.type),
+         qrh_model_uses_case(m.type) ? m.kase->id : "none (isotropic)", qrh_vol_name(m.vol));
   vf_print_params(&m);
   printf("\n# path: ");
   if (uniaxial) printf("isochoric uniaxial a = (s, s^-1/2, s^-1/2), s = 1 .. %g", L);
@@ -122,7 +122,7 @@ int vf_triaxial(int argc, char **argv) {
     snprintf(header, sizeof header,
              "# qrhyper verify triaxial, model %s, case %s\n# columns: t a1 a2 a3 J l1 l2 l3 g12 g13 "
              "g23 s11 s22 s33 s12 s13 s23 W P11 (s11-s22)/a1 err_s err_W cf_s11 cf_s22 cf_s33 cf_W "
-             "cf_(s11-s22)/a1\n", m.type->name, m.kase->id);
+             "cf_(s11-s22)/a1\n", qrh_model_name(m.type), m.kase->id);
     const char *refs[VF_MAX_REFS];
     char refbase[VF_MAX_REFS][256];
     int nref = 0;
@@ -135,7 +135,7 @@ int vf_triaxial(int argc, char **argv) {
     const char *xc = uniaxial ? "2" : "1", *xl = uniaxial ? "stretch a1" : "t (a_i = 1 + t (a_i,end - 1))";
     fprintf(g, "set terminal pngcairo size 1400,560 noenhanced font 'Sans,10'\nset output '%s.png'\n"
             "set multiplot layout 1,2 title 'tri-axial stretch: %s, case %s'\nset grid\nset key left top\n"
-            "set xlabel '%s'\nset ylabel 'Cauchy stress'\n", o.name, m.type->name, m.kase->id, xl);
+            "set xlabel '%s'\nset ylabel 'Cauchy stress'\n", o.name, qrh_model_name(m.type), m.kase->id, xl);
     fprintf(g, "plot '%s.dat' u %s:12 w l lw 2 t 'sigma11', '' u %s:13 w l lw 2 t 'sigma22', "
             "'' u %s:14 w l lw 2 t 'sigma33'", o.name, xc, xc, xc);
     if (have_cf)

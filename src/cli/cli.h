@@ -7,7 +7,7 @@
 
 #include <stdio.h>
 
-#include "qrhyper.h"
+#include "qrhyper/qrhyper.h"
 
 typedef struct cli_command {
   const char *name;

@@ -109,8 +109,8 @@ int cli_material(const char *cmd, int argc, char **argv, qrh_material *m) {
   if (ps) {
     if (cli_parse_doubles(cmd, "--params", ps, p, QRH_MAX_PARAMS, &np)) return 2;
   } else {
-    np = t->nparam;
-    for (int k = 0; k < np; k++) p[k] = t->param[k].example;
+    np = qrh_model_nparam(t);
+    for (int k = 0; k < np; k++) p[k] = qrh_model_param(t, k)->example;
   }
   const qrh_case *c = NULL;
   qrh_error e;
@@ -121,7 +121,6 @@ int cli_material(const char *cmd, int argc, char **argv, qrh_material *m) {
   if (vs) {
     int vol = qrh_vol_find(vs);
     if (vol < 0) return cli_fail(cmd, "--vol: unknown volumetric function '%s' (quadratic, log, simo)", vs);
-    if (!t->uses_vol) return cli_fail(cmd, "--vol: model %s has no volumetric term", t->name);
     qrh_material_set_vol(m, vol, NULL);
   }
   const char *qs = cli_opt(argc, argv, "--qr");

@@ -19,7 +19,7 @@ int cli_eval(int argc, char **argv) {
   qrh_point pt;
   qrh_error e;
   if (qrh_eval(&m, F, QRH_WANT_DDSDDE, &pt, &e)) return cli_fail("eval", "%s", e.msg);
-  printf("{\"model\": \"%s\", \"case\": \"%s\", \"J\": %.17g, \"lambda\": ", m.type->name,
+  printf("{\"model\": \"%s\", \"case\": \"%s\", \"J\": %.17g, \"lambda\": ", qrh_model_name(m.type),
          m.kase->id, pt.J);
   cli_json_array(stdout, pt.lambda, 3);
   printf(", \"gamma\": ");

@@ -1,6 +1,6 @@
 /* cli_fit.c - `qrhyper fit`: fit a model's parameters to tension, compression and shear
- * curves (qrh_fit.h), report parameters, R^2 / RMSE per mode, small-strain moduli, the
- * *USER MATERIAL block (PROPS layout of qrh_umat.h), plots and a JSON file.
+ * curves (qrh_fit_run), report parameters, R^2 / RMSE per mode, small-strain moduli, the
+ * *USER MATERIAL block (PROPS layout, qrh_umat_props_encode), plots and a JSON file.
  * All inputs are validated before anything is written to --out DIR. */
 #include <errno.h>
 #include <fcntl.h>
@@ -14,9 +14,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "qrh_fit.h"
-#include "qrh_umat.h"
-#include "qrh_moduli.h"
 
 extern char **environ;
 
@@ -33,27 +30,27 @@ static int parse_assign(const char *cmd, const char *opt, const char *s, const q
   const char *eq = strchr(s, '=');
   if (!eq || eq == s)
     return cli_fail(cmd, "%s: '%s' is not name=value (parameters of %s: see `qrhyper models`)",
-                    opt, s, t->name);
+                    opt, s, qrh_model_name(t));
   char name[64];
   size_t len = (size_t)(eq - s);
   if (len >= sizeof name) return cli_fail(cmd, "%s: parameter name too long in '%s'", opt, s);
   memcpy(name, s, len);
   name[len] = '\0';
-  *j = qrh_param_index(t, name);
+  *j = qrh_model_param_index(t, name);
   if (*j < 0) {
     char list[256] = "";
-    for (int k = 0; k < t->nparam; k++) {
+    for (int k = 0; k < qrh_model_nparam(t); k++) {
       size_t n = strlen(list);
-      snprintf(list + n, sizeof list - n, "%s%s", k ? ", " : "", t->param[k].name);
+      snprintf(list + n, sizeof list - n, "%s%s", k ? ", " : "", qrh_model_param(t, k)->name);
     }
-    return cli_fail(cmd, "%s: model %s has no parameter '%s' (parameters: %s)", opt, t->name,
+    return cli_fail(cmd, "%s: model %s has no parameter '%s' (parameters: %s)", opt, qrh_model_name(t),
                     name, list);
   }
   char what[96];
   snprintf(what, sizeof what, "%s %s", opt, name);
   if (cli_parse_double(cmd, what, eq + 1, v)) return 2;
   qrh_error e;
-  if (qrh_param_check(&t->param[*j], *v, &e)) return cli_fail(cmd, "%s: %s", opt, e.msg);
+  if (qrh_param_check(qrh_model_param(t, *j), *v, &e)) return cli_fail(cmd, "%s: %s", opt, e.msg);
   return 0;
 }
 
@@ -99,7 +96,7 @@ static int mkdir_p(const char *dir) {
 }
 
 /* The *USER MATERIAL block exactly as `qrhyper props` prints it (cli_props, PROPS layout
- * of qrh_umat.h), for the fitted material; to stdout or, with fd redirection, to a file.
+ * of qrhyper.h), for the fitted material; to stdout or, with fd redirection, to a file.
  * Returns 0 on success. */
 static int props_block(const qrh_material *m, const char *matname, const char *path) {
   char pbuf[QRH_MAX_PARAMS * 26 + 8] = "";
@@ -110,10 +107,10 @@ static int props_block(const qrh_material *m, const char *matname, const char *p
   char *av[16];
   int ac = 0;
   av[ac++] = "props";
-  av[ac++] = "--model", av[ac++] = (char *)m->type->name;
+  av[ac++] = "--model", av[ac++] = (char *)qrh_model_name(m->type);
   av[ac++] = "--case", av[ac++] = (char *)m->kase->id;
   av[ac++] = "--params", av[ac++] = pbuf;
-  if (m->type->uses_vol) av[ac++] = "--vol", av[ac++] = (char *)qrh_vol_name(m->vol);
+  av[ac++] = "--vol", av[ac++] = (char *)qrh_vol_name(m->vol);
   if (matname) av[ac++] = "--name", av[ac++] = (char *)matname;
   av[ac] = NULL;
   if (!path) return cli_props(ac, av);
@@ -177,7 +174,6 @@ int cli_fit(int argc, char **argv) {
   if (vs) {
     pb.vol = qrh_vol_find(vs);
     if (pb.vol < 0) return cli_fail(cmd, "--vol: unknown volumetric function '%s' (quadratic, log, simo)", vs);
-    if (!t->uses_vol) return cli_fail(cmd, "--vol: model %s has no volumetric term", t->name);
   }
   const char *ws = cli_opt(argc, argv, "--weights");
   if (ws) {
@@ -221,7 +217,7 @@ int cli_fit(int argc, char **argv) {
     double v;
     if (parse_assign(cmd, "--start", as[k], t, &j, &v)) return 2;
     if (pb.fixed[j])
-      return cli_fail(cmd, "--start %s: parameter is also given in --fix", t->param[j].name);
+      return cli_fail(cmd, "--start %s: parameter is also given in --fix", qrh_model_param(t, j)->name);
     pb.has_start[j] = 1, pb.start[j] = v;
   }
   static const char *const mode_opt[3] = {"--tension", "--compression", "--shear"};
@@ -264,24 +260,24 @@ int cli_fit(int argc, char **argv) {
     }
   elapsed = repeat % 2 ? times[repeat / 2] : 0.5 * (times[repeat / 2 - 1] + times[repeat / 2]);
   qrh_material m;
-  if (qrh_material_setup(&m, t, pb.kase, res.p, t->nparam, &e) ||
-      (t->uses_vol && qrh_material_set_vol(&m, pb.vol, &e))) {
+  if (qrh_material_setup(&m, t, pb.kase, res.p, qrh_model_nparam(t), &e) ||
+      qrh_material_set_vol(&m, pb.vol, &e)) {
     cli_fail(cmd, "fitted parameters rejected: %s", e.msg);
     goto done;
   }
   qrh_moduli mod;
   qrh_error em;
-  int have_mod = qrh_moduli_get(&m, &mod, &em) == QRH_OK;
+  int have_mod = qrh_material_moduli(&m, QRH_MODULI_AUTO, &mod, &em) == QRH_OK;
   /* report */
-  printf("qrhyper fit: model %s, case %s, %d free parameter%s, data:", t->name, m.kase->id,
+  printf("qrhyper fit: model %s, case %s, %d free parameter%s, data:", qrh_model_name(t), m.kase->id,
          res.nfree, res.nfree == 1 ? "" : "s");
   for (int md = 0; md < 3; md++)
     if (pb.data[md]) printf(" %s %d (w %g)", qrh_fit_mode_name(md), res.npts[md], pb.weight[md]);
   printf("\nparameters:\n");
-  for (int j = 0; j < t->nparam; j++) {
-    printf("  %-8s = %-14.8g %-4s %s", t->param[j].name, res.p[j], t->param[j].unit,
+  for (int j = 0; j < qrh_model_nparam(t); j++) {
+    printf("  %-8s = %-14.8g %-4s %s", qrh_model_param(t, j)->name, res.p[j], qrh_model_param(t, j)->unit,
            state_text(res.state[j]));
-    if (res.state[j] == QRH_FIT_DROPPED && strcmp(t->param[j].name, "kappa") == 0)
+    if (res.state[j] == QRH_FIT_DROPPED && strcmp(qrh_model_param(t, j)->name, "kappa") == 0)
       printf(" (no influence on the objective: every test is isochoric, J = 1; choose it for "
              "the FE model with --fix kappa=VALUE)");
     else if (res.state[j] == QRH_FIT_DROPPED)
@@ -300,13 +296,13 @@ int cli_fit(int argc, char **argv) {
   for (int md = 0; md < 3; md++)
     if (pb.data[md])
       printf("  %-12s %3d   %-9.5f  %.5g %s\n", qrh_fit_mode_name(md), res.npts[md], res.r2[md],
-             res.rmse[md], t->param[0].unit);
+             res.rmse[md], qrh_model_param(t, 0)->unit);
   if (have_mod)
     printf("small-strain moduli (qrh_moduli_get%s): mu_stretch = %.6g, mu_shear(12) = %.6g %s; "
            "incompressible Young's modulus E0 = 3 mu_stretch = %.6g %s; kappa = %.6g %s%s\n",
            mod.closed_form ? ", closed form" : ", from DDSDDE at F = I", mod.mu_stretch,
-           mod.mu_shear[0], t->param[0].unit, 3 * mod.mu_stretch, t->param[0].unit, mod.kappa,
-           t->param[0].unit, mod.isotropic ? " (isotropic)" : " (mu_stretch != mu_shear: anisotropic at small strain)");
+           mod.mu_shear[0], qrh_model_param(t, 0)->unit, 3 * mod.mu_stretch, qrh_model_param(t, 0)->unit, mod.kappa,
+           qrh_model_param(t, 0)->unit, mod.isotropic ? " (isotropic)" : " (mu_stretch != mu_shear: anisotropic at small strain)");
   else
     printf("small-strain moduli: not available (%s)\n", em.msg);
   printf("*USER MATERIAL block (qrhyper props):\n");
@@ -344,7 +340,7 @@ int cli_fit(int argc, char **argv) {
     goto done;
   }
   fprintf(g, "# qrhyper fit: data and fitted curves, model %s (regenerate: gnuplot fit.gp)\n",
-          t->name);
+          qrh_model_name(t));
   fprintf(g, "set terminal svg size 640,480 dynamic enhanced font 'sans,12'\n");
   fprintf(g, "set key top left\nset grid\n");
   for (int md = 0; md < 3; md++) {
@@ -366,13 +362,13 @@ int cli_fit(int argc, char **argv) {
     fprintf(g, "set output ");
     gp_str(g, op);
     free(op);
-    fprintf(g, "\nset title '%s: %s, R^2 = %.4f'\n", mn, t->name, res.r2[md]);
+    fprintf(g, "\nset title '%s: %s, R^2 = %.4f'\n", mn, qrh_model_name(t), res.r2[md]);
     fprintf(g, "set xlabel '%s'\nset ylabel 'nominal stress %s [%s]'\n",
             md == QRH_FIT_SHEAR ? "amount of shear {/Symbol g}" : "stretch {/Symbol l}",
-            md == QRH_FIT_SHEAR ? "P_{12}" : "P_{11}", t->param[0].unit);
+            md == QRH_FIT_SHEAR ? "P_{12}" : "P_{11}", qrh_model_param(t, 0)->unit);
     fprintf(g, "plot $data_%s with points pt 7 ps 0.8 title 'data', "
                "$fit_%s with lines lw 2 title '%s fit'\n",
-            mn, mn, t->name);
+            mn, mn, qrh_model_name(t));
     plotted[md] = 1;
   }
   fprintf(g, "unset output\n");
@@ -394,17 +390,17 @@ int cli_fit(int argc, char **argv) {
     goto done;
   }
   fprintf(j, "{\n  \"model\": ");
-  json_str(j, t->name);
-  fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", t->id);
+  json_str(j, qrh_model_name(t));
+  fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", qrh_model_id(t));
   json_str(j, m.kase->id);
   fprintf(j, ",\n  \"vol\": ");
   json_str(j, qrh_vol_name(m.vol));
   fprintf(j, ",\n  \"parameters\": [");
-  for (int k = 0; k < t->nparam; k++) {
+  for (int k = 0; k < qrh_model_nparam(t); k++) {
     fprintf(j, "%s\n    {\"name\": ", k ? "," : "");
-    json_str(j, t->param[k].name);
+    json_str(j, qrh_model_param(t, k)->name);
     fprintf(j, ", \"unit\": ");
-    json_str(j, t->param[k].unit);
+    json_str(j, qrh_model_param(t, k)->unit);
     fprintf(j, ", \"value\": %.17g, \"state\": \"%s\"}", res.p[k], state_text(res.state[k]));
   }
   fprintf(j, "\n  ],\n  \"modes\": {");

@@ -1,13 +1,12 @@
 /* cli_models.c - `qrhyper models`: the registry with parameters and ranges, and
  * `qrhyper models --describe NAME [--params p1,...] [--case ID] [--vol NAME]`: one model
- * with its parameters, its small-strain moduli (include/qrh_moduli.h) checked against its
+ * with its parameters, its small-strain moduli (qrh_material_moduli) checked against its
  * own DDSDDE at F = I, the smallest eigenvalue of that tangent (LAPACK dsyev), and a note
  * when the stretch and shear moduli differ (anisotropic at small strain). */
 #include <math.h>
 #include <string.h>
 
 #include "cli.h"
-#include "qrh_moduli.h"
 
 static void print_interval(const qrh_param_info *pi) {
   char lo[32], hi[32];
@@ -27,15 +26,15 @@ static int describe(int argc, char **argv, const char *name) {
   if (argc + 2 > 64) return cli_fail("models", "too many arguments");
   for (int k = 0; k < argc; k++) av[k] = argv[k];
   av[argc] = "--model";
-  av[argc + 1] = (char *)t->name;
+  av[argc + 1] = (char *)qrh_model_name(t);
   qrh_material m;
   if (cli_material("models", argc + 2, av, &m)) return 2;
   qrh_moduli mod, modt;
   double eig[6], D[36], Dm[36];
   qrh_error e;
-  if (qrh_moduli_get(&m, &mod, &e)) return cli_fail("models", "%s", e.msg);
-  if (qrh_moduli_from_tangent(&m, &modt, &e)) return cli_fail("models", "%s", e.msg);
-  if (qrh_moduli_identity_eigen(&m, eig, &e)) return cli_fail("models", "%s", e.msg);
+  if (qrh_material_moduli(&m, QRH_MODULI_AUTO, &mod, &e)) return cli_fail("models", "%s", e.msg);
+  if (qrh_material_moduli(&m, QRH_MODULI_TANGENT, &modt, &e)) return cli_fail("models", "%s", e.msg);
+  if (qrh_material_identity_eigenvalues(&m, eig, &e)) return cli_fail("models", "%s", e.msg);
   static const double I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   qrh_point pt;
   if (qrh_eval(&m, I3, QRH_WANT_DDSDDE, &pt, &e)) return cli_fail("models", "%s", e.msg);
@@ -46,17 +45,18 @@ static int describe(int argc, char **argv, const char *name) {
     dmax = fmax(dmax, fabs(Dm[k]));
     dev = fmax(dev, fabs(D[k] - Dm[k]));
   }
-  const char *u = t->param[t->nparam - 1].unit;
-  printf("model\t%s\tid=%d\tkind=%s\n", t->name, t->id, t->kind == QRH_KIND_QR ? "qr" : "direct");
-  printf("summary\t%s\n", t->summary);
-  printf("energy\t%s\n", t->energy_text);
-  if (t->kind == QRH_KIND_QR)
+  const char *u = qrh_model_param(t, qrh_model_nparam(t) - 1)->unit;
+  printf("model\t%s\tid=%d\tkind=%s\troute=%s\n", qrh_model_name(t), qrh_model_id(t),
+         qrh_model_uses_case(t) ? "qr" : "classical", qrh_model_route(t));
+  printf("summary\t%s\n", qrh_model_summary(t));
+  printf("energy\t%s\n", qrh_model_formula(t));
+  if (qrh_model_uses_case(t))
     printf("case\t%s%s\n", m.kase->id, m.kase == qrh_case_default() ? " (default)" : "");
   else
     printf("case\tnone (isotropic model: the decomposition case does not enter)\n");
-  printf("vol\t%s\n", t->uses_vol ? qrh_vol_name(m.vol) : "none");
-  for (int k = 0; k < t->nparam; k++) {
-    const qrh_param_info *pi = &t->param[k];
+  printf("vol\t%s\n", qrh_vol_name(m.vol));
+  for (int k = 0; k < qrh_model_nparam(t); k++) {
+    const qrh_param_info *pi = qrh_model_param(t, k);
     printf("param\t%s\t%.10g\t%s\t", pi->name, m.p[k], pi->unit);
     print_interval(pi);
     printf("\t%s\n", pi->meaning);
@@ -89,7 +89,7 @@ static int describe(int argc, char **argv, const char *name) {
 }
 
 /* One block per model:
- *   NAME<TAB>id=N<TAB>kind=qr|direct<TAB>params=p1,p2,...<TAB>SUMMARY
+ *   NAME<TAB>id=N<TAB>kind=qr|classical<TAB>route=R<TAB>params=p1,p2,...<TAB>SUMMARY
  *   <TAB>energy: FORMULA
  *   <TAB>PARAM<TAB>UNIT<TAB>INTERVAL<TAB>example=X<TAB>MEANING     (one line per parameter) */
 int cli_models(int argc, char **argv) {
@@ -103,14 +103,15 @@ int cli_models(int argc, char **argv) {
     return describe(argc, argv, d);
   }
   if (argc > 1) return cli_fail("models", "--params/--case/--vol/--qr need --describe NAME");
-  for (int k = 0; qrh_models[k]; k++) {
-    const qrh_model_type *t = qrh_models[k];
-    printf("%s\tid=%d\tkind=%s\tparams=", t->name, t->id, t->kind == QRH_KIND_QR ? "qr" : "direct");
-    for (int j = 0; j < t->nparam; j++) printf("%s%s", j ? "," : "", t->param[j].name);
-    printf("\t%s\n", t->summary);
-    printf("\tenergy: %s\n", t->energy_text);
-    for (int j = 0; j < t->nparam; j++) {
-      const qrh_param_info *pi = &t->param[j];
+  for (int k = 0; qrh_model_at(k); k++) {
+    const qrh_model_type *t = qrh_model_at(k);
+    printf("%s\tid=%d\tkind=%s\troute=%s\tparams=", qrh_model_name(t), qrh_model_id(t),
+           qrh_model_uses_case(t) ? "qr" : "classical", qrh_model_route(t));
+    for (int j = 0; j < qrh_model_nparam(t); j++) printf("%s%s", j ? "," : "", qrh_model_param(t, j)->name);
+    printf("\t%s\n", qrh_model_summary(t));
+    printf("\tenergy: %s\n", qrh_model_formula(t));
+    for (int j = 0; j < qrh_model_nparam(t); j++) {
+      const qrh_param_info *pi = qrh_model_param(t, j);
       printf("\t%s\t%s\t", pi->name, pi->unit);
       print_interval(pi);
       printf("\texample=%g\t%s\n", pi->example, pi->meaning);

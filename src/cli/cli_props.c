@@ -1,5 +1,5 @@
 /* cli_props.c - `qrhyper props`: print a ready *USER MATERIAL block (Abaqus / CalculiX)
- * in the PROPS layout of include/qrh_umat.h.
+ * in the PROPS layout of qrhyper.h ("Abaqus / CalculiX user material").
  *
  *   qrhyper props --model NAME [--case ID] [--params p1,...] [--vol NAME]
  *                 [--axes a1,a2,a3,b1,b2,b3] [--convention auto|nlgeom|tl]
@@ -12,7 +12,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "qrh_umat.h"
 
 /* %.17g with a decimal point, so integer-valued constants read as reals everywhere. */
 static void put_value(char *buf, size_t len, double x) {
@@ -69,8 +68,8 @@ int cli_props(int argc, char **argv) {
                                      "NLGEOM (Cauchy + Jaumann DDSDDE)",
                                      "total Lagrangian (S + dS/dE)"};
   printf("** qrhyper %s: model %s (id %d), case %s (code %d), volumetric %s, axes %s\n",
-         qrh_version(), t->name, t->id, m.kase ? m.kase->id : "-", m.kase ? m.kase->code : 0,
-         t->uses_vol ? qrh_vol_name(m.vol) : "none", m.has_axes ? "given" : "global");
+         qrh_version(), qrh_model_name(t), qrh_model_id(t), m.kase ? m.kase->id : "-", m.kase ? m.kase->code : 0,
+         qrh_vol_name(m.vol), m.has_axes ? "given" : "global");
   printf("** convention: %s\n", conv[mode]);
   printf("** PROPS(1) model id, PROPS(2) case code, PROPS(3) options V + 10 A + 100 M\n");
   int k0 = QRH_UMAT_NHEAD;
@@ -78,9 +77,9 @@ int cli_props(int argc, char **argv) {
     printf("** PROPS(4..6) axis a, PROPS(7..9) axis b\n");
     k0 += QRH_UMAT_NAXES;
   }
-  for (int j = 0; j < t->nparam; j++)
-    printf("** PROPS(%d) %s [%s]: %s\n", k0 + j + 1, t->param[j].name, t->param[j].unit,
-           t->param[j].meaning);
+  for (int j = 0; j < qrh_model_nparam(t); j++)
+    printf("** PROPS(%d) %s [%s]: %s\n", k0 + j + 1, qrh_model_param(t, j)->name, qrh_model_param(t, j)->unit,
+           qrh_model_param(t, j)->meaning);
   if (calculix)
     printf("** CalculiX: *MATERIAL, NAME=@ABAQUS_QRHYPER (or @ABAQUS_QRHYPER@ANYTHING), "
            "libQRHYPER.so on LD_LIBRARY_PATH\n");

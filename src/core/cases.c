@@ -7,7 +7,6 @@
 #include <strings.h>
 
 #include "qrh_internal.h"
-#include "qrh_cx.h"
 
 #include "qrh_scalar.h"
 #include "cases_t.h"
@@ -26,9 +25,9 @@
 /* Numbering (THEORY section 3): I.k, k = 2(p-1) + s with p the position of L and s = 1
  * when the two-parameter shear stands left of the one-parameter shear; II.k,
  * k = 6(p-1) + s with s indexing the shear order 1: S12 S13 S23, 2: S12 S23 S13,
- * 3: S13 S12 S23, 4: S13 S23 S12, 5: S23 S12 S13, 6: S23 S13 S12. tests/test_cases.c
- * re-derives every row from these rules. */
-const qrh_case qrh_case_table[QRH_NCASES] = {
+ * 3: S13 S12 S23, 4: S13 S23 S12, 5: S23 S12 S13, 6: S23 S13 S12.
+ * tests/test_core_cases.c re-derives every row from these rules. */
+static const qrh_case case_table[QRH_NCASES] = {
     {"I.1", 101, 3, {L, A, S23}},         {"I.2", 102, 3, {L, S23, A}},
     {"I.3", 103, 3, {A, L, S23}},         {"I.4", 104, 3, {S23, L, A}},
     {"I.5", 105, 3, {A, S23, L}},         {"I.6", 106, 3, {S23, A, L}},
@@ -55,27 +54,29 @@ const qrh_case qrh_case_table[QRH_NCASES] = {
 #undef S13
 #undef S23
 
+const qrh_case *qrh_case_at(int k) { return k >= 0 && k < QRH_NCASES ? &case_table[k] : NULL; }
+
 const qrh_case *qrh_case_find(const char *id) {
   if (!id) return NULL;
   while (isspace((unsigned char)*id)) id++;
   size_t n = strlen(id);
   while (n > 0 && isspace((unsigned char)id[n - 1])) n--;
   for (int k = 0; k < QRH_NCASES; k++)
-    if (strlen(qrh_case_table[k].id) == n && strncasecmp(qrh_case_table[k].id, id, n) == 0)
-      return &qrh_case_table[k];
+    if (strlen(case_table[k].id) == n && strncasecmp(case_table[k].id, id, n) == 0)
+      return &case_table[k];
   return NULL;
 }
 
 const qrh_case *qrh_case_by_code(int code) {
   for (int k = 0; k < QRH_NCASES; k++)
-    if (qrh_case_table[k].code == code) return &qrh_case_table[k];
+    if (case_table[k].code == code) return &case_table[k];
   return NULL;
 }
 
 int qrh_case_lookup(const char *id, const qrh_case **out, qrh_error *err) {
   const qrh_case *c = qrh_case_find(id);
   if (!c)
-    return qrh_error_set(err, QRH_ERR_UNKNOWN_CASE,
+    return qrhi_error_set(err, QRH_ERR_UNKNOWN_CASE,
                          "unknown decomposition case '%s' (valid: I.1..I.12, II.1..II.24; "
                          "see `qrhyper cases`)",
                          id ? id : "(null)");
@@ -83,7 +84,7 @@ int qrh_case_lookup(const char *id, const qrh_case **out, qrh_error *err) {
   return QRH_OK;
 }
 
-const qrh_case *qrh_case_default(void) { return &qrh_case_table[12]; /* II.1 */ }
+const qrh_case *qrh_case_default(void) { return &case_table[12]; /* II.1 */ }
 
 /* Which shear components a factor carries (bit 0: 12, bit 1: 13, bit 2: 23). */
 static unsigned factor_components(int f) {
@@ -97,7 +98,7 @@ static unsigned factor_components(int f) {
   }
 }
 
-qrh_case_shape qrh_case_shape_of(const qrh_case *c) {
+qrh_case_shape qrhi_case_shape_of(const qrh_case *c) {
   qrh_case_shape s = {{0, 0, 0}, 0};
   int seen_l = 0, pos12 = -1, pos23 = -1;
   for (int k = 0; k < c->nfactor; k++) {
@@ -118,9 +119,9 @@ static int shape_equal(qrh_case_shape a, qrh_case_shape b) {
 }
 
 const qrh_case *qrh_case_class(const qrh_case *c) {
-  qrh_case_shape s = qrh_case_shape_of(c);
+  qrh_case_shape s = qrhi_case_shape_of(c);
   for (int k = 12; k < QRH_NCASES; k++)
-    if (shape_equal(qrh_case_shape_of(&qrh_case_table[k]), s)) return &qrh_case_table[k];
+    if (shape_equal(qrhi_case_shape_of(&case_table[k]), s)) return &case_table[k];
   return c; /* unreachable: every class holds a family-II case */
 }
 
@@ -132,11 +133,6 @@ char *qrh_case_factors_text(const qrh_case *c, char *buf, int len) {
   for (int k = 0; k < c->nfactor && used < len; k++)
     used += snprintf(buf + used, (size_t)(len - used), "%s%s", k ? " " : "", name[c->factor[k]]);
   return buf;
-}
-
-void qrh_case_params(qrh_case_shape s, const double r[6], double v[7], double dv[42],
-                     double d2v[252]) {
-  qrhi_case_params(s, r, v, dv, d2v);
 }
 
 /* Rbar = X1 X2 ... with each factor's 3x3 matrix (THEORY section 3). */

@@ -2,7 +2,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-#include "qrhyper.h"
+#include "qrh_internal.h"
 
 const char *qrh_status_string(int status) {
   switch (status) {
@@ -22,7 +22,7 @@ const char *qrh_status_string(int status) {
   }
 }
 
-int qrh_error_set(qrh_error *err, int code, const char *fmt, ...) {
+int qrhi_error_set(qrh_error *err, int code, const char *fmt, ...) {
   if (err) {
     va_list ap;
     va_start(ap, fmt);

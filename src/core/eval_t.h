@@ -1,13 +1,7 @@
-/* eval_t.h - stress and tangents from an energy in QR variables (template;
- * THEORY.md sections 4 and 5). Included by eval.c for double and double _Complex. */
-
-#ifdef QRH_CX
-#define QENERGY(m) ((qrh_energy_qr_cx_fn)(m)->type->energy_cx)
-#define QRESPONSE(m) ((qrh_response_cx_fn)(m)->type->response_cx)
-#else
-#define QENERGY(m) ((m)->type->energy)
-#define QRESPONSE(m) ((m)->type->response)
-#endif
+/* eval_t.h - the per-point pipeline (template; THEORY.md sections 1-5): material frame,
+ * QR, the model's route in the Q frame (route_qr_t.h, route_classical_t.h), rotation to
+ * the global frame, the tangents. Included by eval.c for double and double _Complex;
+ * p = the material's parameters (m->p, or complex parameters in the complex instance). */
 
 static const int QFN(vi)[6] = QRH_VOIGT_ROW_INIT;
 static const int QFN(vj)[6] = QRH_VOIGT_COL_INIT;
@@ -113,189 +107,36 @@ void QFN(qrhi_jaumann_to_spatial)(const QS tau[6], const QS ctau[36], QS c[36]) 
   QRH_UNROLL(36) for (int k = 0; k < 36; k++) c[k] = ctau[k] - S[k];
 }
 
-static void QFN(upper_from_r)(const QS r[6], QS R3[9]) {
-  R3[0] = r[0]; R3[1] = r[3]; R3[2] = r[4];
-  R3[3] = 0;    R3[4] = r[1]; R3[5] = r[5];
-  R3[6] = 0;    R3[7] = 0;    R3[8] = r[2];
-}
+#include "route_qr_t.h"
+#include "route_classical_t.h"
 
-/* y = T x, T the linear map from a gradient G (r layout) to tau^ (Voigt) at fixed R:
- * tau^_ij = sum_{k >= j} G_ik R_jk (THEORY section 4); 10 nonzero coefficients. */
-static inline void QFN(tau_map)(const QS r[6], const QS *x, int stride, QS *y) {
-  const QS x0 = x[0], x1 = x[stride], x2 = x[2 * stride], x3 = x[3 * stride],
-           x4 = x[4 * stride], x5 = x[5 * stride];
-  y[0] = r[0] * x0 + r[3] * x3 + r[4] * x4;
-  y[stride] = r[1] * x1 + r[5] * x5;
-  y[2 * stride] = r[2] * x2;
-  y[3 * stride] = r[1] * x3 + r[5] * x4;
-  y[4 * stride] = r[2] * x4;
-  y[5 * stride] = r[2] * x5;
-}
-
-/* Jaumann tangent of Kirchhoff stress in the Q frame (THEORY section 5). Column m = (i, j)
- * of the unit engineering strain rate D^(m) has U = R' R^-1 = e_i (x) e_j, R' = e_i (x)
- * (row j of R), Gram spin = material spin - Z, Z = skew(U), and
- *   ctau e_m = d tau^ [G' = Hr r', R'] - Z tau^ + tau^ Z.
- * r' of column m is row m of T (r'.G = tau^_ij(G)), so the first part is T Hr T^T; the
- * rest is linear in tau^ alone: the R' term puts tau^_pj at (p, i) for p <= i, and the
- * spin term adds 1/2 (t_pi d_qj - t_pj d_qi + t_qi d_pj - t_qj d_pi), together S(tau^)
- * below (symmetric). Hence ctau = T Hr T^T + S(tau^), symmetric like Hr. */
-static void QFN(ctau_from_hessian)(const QS r[6], const QS Hr[36], const QS tau[6],
-                                   QS ctau[36]) {
-  QS TH[36];
-  QRH_UNROLL(6) for (int c = 0; c < 6; c++) QFN(tau_map)(r, Hr + c, 6, TH + c); /* T Hr */
-  QRH_UNROLL(6) for (int m = 0; m < 6; m++) QFN(tau_map)(r, TH + 6 * m, 1, ctau + 6 * m);
-  /* + S(tau^), symmetric, its 18 nonzero entries (rows/columns 11 22 33 12 13 23):
-   *   t11 0   0   0              0              0
-   *   0   t22 0   t12            0              0
-   *   0   0   t33 0              t13            t23
-   *   0   t12 0   (t11-t22)/2    -t23/2         t13/2
-   *   0   0   t13 -t23/2         (t11-t33)/2    t12/2
-   *   0   0   t23 t13/2          t12/2          (t22-t33)/2 */
-  const QS t11 = tau[0], t22 = tau[1], t33 = tau[2], t12 = tau[3], t13 = tau[4], t23 = tau[5];
-  ctau[0] += t11;
-  ctau[7] += t22;
-  ctau[14] += t33;
-  ctau[9] += t12, ctau[19] += t12;
-  ctau[16] += t13, ctau[26] += t13;
-  ctau[17] += t23, ctau[32] += t23;
-  ctau[21] += 0.5 * (t11 - t22);
-  ctau[28] += 0.5 * (t11 - t33);
-  ctau[35] += 0.5 * (t22 - t33);
-  ctau[22] -= 0.5 * t23, ctau[27] -= 0.5 * t23;
-  ctau[23] += 0.5 * t13, ctau[33] += 0.5 * t13;
-  ctau[29] += 0.5 * t12, ctau[34] += 0.5 * t12;
-}
-
-#include "separable_t.h"
-
-/* Model at F = R in the Q frame: W, v, tau^ and (ctau non-NULL) the Jaumann tangent, by
- * the generic chain rule through the case's parameter map (every model). */
-int QFN(qrhi_eval_qframe_generic)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
-                                  QS ctau[36]) {
-  QS R3[9];
+/* Model at F = R in the Q frame (v may be NULL): the model's route. */
+int QFN(qrhi_eval_qframe)(const qrh_material *m, const QS *p, const QS r[6], QS *W, QS v[7],
+                          QS tau[6], QS ctau[36]) {
+  QS vl[7], R3[9];
+  switch (m->type->route) {
+  case QRH_ROUTE_QR_SEPARABLE: return QFN(sep_qframe)(m, p, r, W, v, tau, ctau);
+  case QRH_ROUTE_QR_DIRECT: return QFN(qr_direct_qframe)(m, p, r, W, v, tau, ctau);
+  case QRH_ROUTE_QR_ENERGY: return QFN(qr_energy_qframe)(m, p, r, W, v ? v : vl, tau, ctau);
+  default: break;
+  }
+  if (v) QFN(qrhi_case_params)(m->shape, r, v, NULL, NULL);
   QFN(upper_from_r)(r, R3);
-  if (m->type->kind == QRH_KIND_DIRECT) {
-    QFN(qrhi_case_params)(m->shape, r, v, NULL, NULL);
-    return QRESPONSE(m)(m, R3, W, tau, ctau);
+  switch (m->type->route) {
+  case QRH_ROUTE_RESPONSE: return QFN(response_route)(m, p, R3, W, tau, ctau);
+  case QRH_ROUTE_INVARIANTS: return QFN(invariants_route)(m, p, R3, W, tau, ctau);
+  case QRH_ROUTE_PRINCIPAL: return QFN(principal_route)(m, p, R3, W, tau, ctau);
+  default: return QRH_ERR_UNSUPPORTED;
   }
-  QS dv[42], d2v[252], g[7], H[49];
-  QFN(qrhi_case_params)(m->shape, r, v, dv, ctau ? d2v : NULL);
-  int st = QENERGY(m)(m, v, W, g, ctau ? H : NULL);
-  if (st != QRH_OK) return st;
-  QS G[6];
-  for (int a = 0; a < 6; a++) {
-    QS s = 0;
-    for (int k = 0; k < 7; k++) s += g[k] * dv[6 * k + a];
-    G[a] = s;
-  }
-  QFN(tau_map)(r, G, 1, tau);
-  if (!ctau) return QRH_OK;
-  /* Hr = dv^T H dv + sum_k g_k d2v_k. Fixed-size loops are unrolled so the compiler
-   * vectorizes across columns; the columns R12, R13, R23 of dv vanish in the rows J, l1,
-   * l2, l3 (src/cases_t.h), and a diagonal H (separable energies) takes a short path. */
-  QS Hr[36];
-  int diag = 1; /* separable energies: H diagonal in v */
-  for (int k = 0; k < 7 && diag; k++)
-    for (int l = 0; l < 7; l++)
-      if (l != k && H[7 * k + l] != 0) {
-        diag = 0;
-        break;
-      }
-  if (diag) {
-    /* Hr = sum_k H_kk dv_k (x) dv_k: rows J, l only in the R11, R22, R33 block */
-    for (int k = 0; k < 36; k++) Hr[k] = 0;
-    for (int k = 0; k < 4; k++) {
-      const QS hk = H[8 * k];
-      QRH_UNROLL(3) for (int a = 0; a < 3; a++) {
-        const QS x = hk * dv[6 * k + a];
-        QRH_UNROLL(3) for (int b = 0; b < 3; b++) Hr[6 * a + b] += x * dv[6 * k + b];
-      }
-    }
-    for (int k = 4; k < 7; k++) {
-      const QS hk = H[8 * k];
-      QRH_UNROLL(6) for (int a = 0; a < 6; a++) {
-        const QS x = hk * dv[6 * k + a];
-        QRH_UNROLL(6) for (int b = 0; b < 6; b++) Hr[6 * a + b] += x * dv[6 * k + b];
-      }
-    }
-  } else {
-    QS Hd[42];
-    for (int k = 0; k < 7; k++) {
-      QRH_UNROLL(3) for (int b = 0; b < 3; b++) {
-        QS s = 0;
-        QRH_UNROLL(7) for (int l = 0; l < 7; l++) s += H[7 * k + l] * dv[6 * l + b];
-        Hd[6 * k + b] = s;
-      }
-      QRH_UNROLL(3) for (int b = 3; b < 6; b++) {
-        QS s = 0;
-        QRH_UNROLL(3) for (int l = 4; l < 7; l++) s += H[7 * k + l] * dv[6 * l + b];
-        Hd[6 * k + b] = s;
-      }
-    }
-    for (int a = 0; a < 6; a++)
-      QRH_UNROLL(6) for (int b = 0; b < 6; b++) {
-        QS s = 0;
-        QRH_UNROLL(7) for (int k = 0; k < 7; k++) s += dv[6 * k + a] * Hd[6 * k + b];
-        Hr[6 * a + b] = s;
-      }
-  }
-  /* + sum_k g_k d2v_k over the blocks where d2v_k can be nonzero (src/cases_t.h):
-   * J, l_i: rows/columns R11, R22, R33; g12: {R_pp, R12}; g23: {R_qq, R23};
-   * g13: {R_tt, R13} and, when b = 1, also R22, R12, R23. */
-  for (int k = 0; k < 4; k++) {
-    const QS gk = g[k], *h = d2v + 36 * k;
-    QRH_UNROLL(3) for (int a = 0; a < 3; a++)
-      QRH_UNROLL(3) for (int b = 0; b < 3; b++) Hr[6 * a + b] += gk * h[6 * a + b];
-  }
-  {
-    const qrh_case_shape sh = m->shape;
-    const int p = sh.right[0] ? 0 : 1, q = sh.right[2] ? 1 : 2, t = sh.right[1] ? 0 : 2;
-    const QS *h4 = d2v + 36 * 4, *h5 = d2v + 36 * 5, *h6 = d2v + 36 * 6;
-    const int i4[4] = {6 * p + p, 6 * p + 3, 6 * 3 + p, 6 * 3 + 3};
-    const int i6[4] = {6 * q + q, 6 * q + 5, 6 * 5 + q, 6 * 5 + 5};
-    const int i5[4] = {6 * t + t, 6 * t + 4, 6 * 4 + t, 6 * 4 + 4};
-    QRH_UNROLL(4) for (int c = 0; c < 4; c++) {
-      Hr[i4[c]] += g[4] * h4[i4[c]];
-      Hr[i6[c]] += g[6] * h6[i6[c]];
-    }
-    if (sh.b12_23) {
-      const int set[5] = {t, 4, 1, 3, 5};
-      for (int x = 0; x < 5; x++)
-        QRH_UNROLL(5) for (int y = 0; y < 5; y++) {
-          const int a = 6 * set[x] + set[y];
-          Hr[a] += g[5] * h5[a];
-        }
-    } else {
-      QRH_UNROLL(4) for (int c = 0; c < 4; c++) Hr[i5[c]] += g[5] * h5[i5[c]];
-    }
-  }
-  QFN(ctau_from_hessian)(r, Hr, tau, ctau);
-  return QRH_OK;
 }
 
-/* Model at F = R in the Q frame (v may be NULL): the fused route for separable energies
- * (separable_t.h), the direct form W(R) when the model has one, else the generic route. */
-int QFN(qrhi_eval_qframe)(const QMAT *m, const QS r[6], QS *W, QS v[7], QS tau[6],
-                          QS ctau[36]) {
-#ifdef QRH_CX
-  if (m->type->separable_cx) return QFN(sep_qframe)(m, r, W, v, tau, ctau);
-  const qrh_energy_r_cx_fn er = (qrh_energy_r_cx_fn)m->type->energy_r_cx;
-#else
-  if (m->type->separable) return QFN(sep_qframe)(m, r, W, v, tau, ctau);
-  const qrh_energy_r_fn er = m->type->energy_r;
-#endif
-  if (er) { /* the direct form W(R): tau^ = T G, ctau = T Hr T^T + S(tau^) */
-    if (v) QFN(qrhi_case_params)(m->shape, r, v, NULL, NULL);
-    QS G[6], Hr[36];
-    const int st = er(m, r, W, G, ctau ? Hr : NULL);
-    if (st != QRH_OK) return st;
-    QFN(tau_map)(r, G, 1, tau);
-    if (ctau) QFN(ctau_from_hessian)(r, Hr, tau, ctau);
-    return QRH_OK;
-  }
-  QS vl[7];
-  return QFN(qrhi_eval_qframe_generic)(m, r, W, v ? v : vl, tau, ctau);
+/* The generic chain rule for every model with a form in v (QR_ENERGY, QR_SEPARABLE);
+ * the model's route otherwise. */
+int QFN(qrhi_eval_qframe_generic)(const qrh_material *m, const QS *p, const QS r[6], QS *W,
+                                  QS v[7], QS tau[6], QS ctau[36]) {
+  if (m->type->route == QRH_ROUTE_QR_SEPARABLE || m->type->route == QRH_ROUTE_QR_ENERGY)
+    return QFN(qr_energy_qframe)(m, p, r, W, v, tau, ctau);
+  return QFN(qrhi_eval_qframe)(m, p, r, W, v, tau, ctau);
 }
 
 static inline int QFN(fail_zero)(QPOINT *out, int status) {
@@ -316,16 +157,16 @@ static void QFN(sym_rotate)(const QS A[9], const QS x[6], QS y[6]) {
   }
 }
 
-/* Steps 1-2 of qrh_eval.h: F finite, Fm = A^T F A, Fm = Q R, Qg = A Q (the rotation from
+/* Steps 1-2 of the pipeline (qrhyper.h "evaluation"): F finite, Fm = A^T F A, Fm = Q R, Qg = A Q (the rotation from
  * the Q frame to the global frame). Sets err on failure. */
-static int QFN(eval_frame)(const QMAT *m, const QS F[9], QS Q[9], QS Qg[9], QS r[6],
+static int QFN(eval_frame)(const qrh_material *m, const QS F[9], QS Q[9], QS Qg[9], QS r[6],
                            qrh_error *err) {
   QS z = 0.0; /* x * 0 is NaN exactly when x is Inf or NaN: one branch on the fast path */
   for (int k = 0; k < 9; k++) z += F[k] * 0.0;
   if (!isfinite(QRE(z)))
     for (int k = 0; k < 9; k++)
       if (!isfinite(QRE(F[k])))
-        return qrh_error_set(err, QRH_ERR_NONFINITE, "F(%d,%d) = %g is not finite", k / 3 + 1,
+        return qrhi_error_set(err, QRH_ERR_NONFINITE, "F(%d,%d) = %g is not finite", k / 3 + 1,
                              k % 3 + 1, (double)QRE(F[k]));
   QS Fm[9], t9[9], A[9], At[9];
   if (m->has_axes) { /* Fm = A^T F A */
@@ -343,13 +184,13 @@ static int QFN(eval_frame)(const QMAT *m, const QS F[9], QS Q[9], QS Qg[9], QS r
   else
 #endif
     st = QFN(qrhi_qr_gs)(Fm, Q, r);
-  if (st == QRH_ERR_LAPACK) return qrh_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
+  if (st == QRH_ERR_LAPACK) return qrhi_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
   if (st != QRH_OK) {
     double Fr[9];
     for (int k = 0; k < 9; k++) Fr[k] = QRE(F[k]);
-    return qrh_error_set(err, QRH_ERR_DOMAIN,
+    return qrhi_error_set(err, QRH_ERR_DOMAIN,
                          "det F = %.6g must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
-                         qrh_det3(Fr), QRH_SINGULAR_TOL);
+                         qrhi_det3(Fr), QRH_SINGULAR_TOL);
   }
   if (m->has_axes)
     QFN(qrhi_mat3_mul)(A, Q, Qg);
@@ -358,9 +199,9 @@ static int QFN(eval_frame)(const QMAT *m, const QS F[9], QS Q[9], QS Qg[9], QS r
   return QRH_OK;
 }
 
-/* Everything at F (global frame): see qrh_eval.h. On error out is all zero. */
-int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
-                   qrh_error *err) {
+/* Everything at F (global frame): qrh_eval. On error out is all zero. */
+static int QFN(eval_point)(const qrh_material *m, const QS *p, const QS F[9], unsigned want,
+                           QPOINT *out, qrh_error *err) {
   /* out is written field by field below; every error return zeroes it (FAILZ) and
    * tangents that were not requested are zeroed explicitly. */
 #define FAILZ(status) QFN(fail_zero)(out, (status))
@@ -370,9 +211,9 @@ int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
   for (int k = 0; k < 9; k++) A[k] = m->axes[k];
   const int tang = (want & QRH_WANT_ALL) != 0;
   QS W, v[7], th[6], ch[36];
-  st = QFN(qrhi_eval_qframe)(m, r, &W, v, th, tang ? ch : NULL);
+  st = QFN(qrhi_eval_qframe)(m, p, r, &W, v, th, tang ? ch : NULL);
   if (st != QRH_OK)
-    return FAILZ(qrh_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
+    return FAILZ(qrhi_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
                          m->type->name, (double)QRE(v[0])));
   /* Rotation to the global frame: Qg = A Q (material axes, then Gram rotation). */
   QS MQ[36];
@@ -433,7 +274,7 @@ int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
   const int ok = isfinite(QRE(z));
   if (!ok) {
     memset(out, 0, sizeof *out);
-    return qrh_error_set(err, QRH_ERR_DOMAIN,
+    return qrhi_error_set(err, QRH_ERR_DOMAIN,
                          "model %s: non-finite stress or tangent (overflow) at J = %.6g",
                          m->type->name, (double)QRE(v[0]));
   }
@@ -441,5 +282,4 @@ int QFN(qrhi_eval)(const QMAT *m, const QS F[9], unsigned want, QPOINT *out,
 }
 
 #undef FAILZ
-#undef QENERGY
-#undef QRESPONSE
+#undef QROUTE

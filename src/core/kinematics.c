@@ -4,7 +4,6 @@
 #include <string.h>
 
 #include "qrh_internal.h"
-#include "qrh_cx.h"
 
 #include "qrh_scalar.h"
 #include "kinematics_t.h"
@@ -45,7 +44,7 @@ int qrhi_qr_lapack(const double F[9], double Q[9], double r[6]) {
       for (int j = 0; j < 3; j++) Qm[3 * j + i] = -Qm[3 * j + i];
     }
   }
-  if (qrh_det3(Qm) < 0) return QRH_ERR_DOMAIN; /* det F < 0 */
+  if (qrhi_det3(Qm) < 0) return QRH_ERR_DOMAIN; /* det F < 0 */
   double h2 = 1.0;
   for (int j = 0; j < 3; j++)
     h2 *= F[j] * F[j] + F[3 + j] * F[3 + j] + F[6 + j] * F[6 + j];
@@ -61,7 +60,7 @@ int qrhi_qr_lapack(const double F[9], double Q[9], double r[6]) {
   return QRH_OK;
 }
 
-double qrh_det3(const double a[9]) {
+double qrhi_det3(const double a[9]) {
   return a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
          a[2] * (a[3] * a[7] - a[4] * a[6]);
 }
@@ -73,9 +72,9 @@ int qrhi_all_finite(const double *x, int n) {
 }
 
 int qrh_qr(const double F[9], int method, double Q[9], double r[6], qrh_error *err) {
-  if (!F || !r) return qrh_error_set(err, QRH_ERR_ARG, "qrh_qr: NULL argument");
+  if (!F || !r) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_qr: NULL argument");
   if (!qrhi_all_finite(F, 9))
-    return qrh_error_set(err, QRH_ERR_NONFINITE, "deformation gradient has a NaN or Inf entry");
+    return qrhi_error_set(err, QRH_ERR_NONFINITE, "deformation gradient has a NaN or Inf entry");
   double Qt[9], rt[6];
   int st;
   if (method == QRH_QR_LAPACK)
@@ -83,12 +82,12 @@ int qrh_qr(const double F[9], int method, double Q[9], double r[6], qrh_error *e
   else if (method == QRH_QR_GRAM_SCHMIDT)
     st = qrhi_qr_gs(F, Qt, rt);
   else
-    return qrh_error_set(err, QRH_ERR_ARG, "unknown QR method %d (0 = Gram-Schmidt, 1 = LAPACK)",
+    return qrhi_error_set(err, QRH_ERR_ARG, "unknown QR method %d (0 = Gram-Schmidt, 1 = LAPACK)",
                          method);
-  if (st == QRH_ERR_LAPACK) return qrh_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
+  if (st == QRH_ERR_LAPACK) return qrhi_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
   if (st != QRH_OK)
-    return qrh_error_set(err, QRH_ERR_DOMAIN, "det F = %.6g must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
-                         qrh_det3(F), QRH_SINGULAR_TOL);
+    return qrhi_error_set(err, QRH_ERR_DOMAIN, "det F = %.6g must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
+                         qrhi_det3(F), QRH_SINGULAR_TOL);
   if (Q) memcpy(Q, Qt, sizeof Qt);
   memcpy(r, rt, sizeof rt);
   return QRH_OK;
@@ -96,10 +95,10 @@ int qrh_qr(const double F[9], int method, double Q[9], double r[6], qrh_error *e
 
 /* C = R^T R with R upper triangular: R11 = sqrt(C11), R12 = C12/R11, R13 = C13/R11,
  * R22 = sqrt(C22 - R12^2), R23 = (C23 - R12 R13)/R22, R33 = sqrt(C33 - R13^2 - R23^2). */
-int qrh_cholesky(const double c[6], double r[6], qrh_error *err) {
-  if (!c || !r) return qrh_error_set(err, QRH_ERR_ARG, "qrh_cholesky: NULL argument");
+int qrhi_cholesky(const double c[6], double r[6], qrh_error *err) {
+  if (!c || !r) return qrhi_error_set(err, QRH_ERR_ARG, "qrhi_cholesky: NULL argument");
   if (!qrhi_all_finite(c, 6))
-    return qrh_error_set(err, QRH_ERR_NONFINITE, "C has a NaN or Inf entry");
+    return qrhi_error_set(err, QRH_ERR_NONFINITE, "C has a NaN or Inf entry");
   double r11 = c[0] > 0 ? sqrt(c[0]) : 0;
   if (!(r11 > 0)) goto notpd;
   double r12 = c[3] / r11, r13 = c[4] / r11;
@@ -117,7 +116,7 @@ int qrh_cholesky(const double c[6], double r[6], qrh_error *err) {
   r[5] = r23;
   return QRH_OK;
 notpd:
-  return qrh_error_set(err, QRH_ERR_DOMAIN,
+  return qrhi_error_set(err, QRH_ERR_DOMAIN,
                        "C = (%.6g %.6g %.6g %.6g %.6g %.6g) is not positive definite", c[0],
                        c[1], c[2], c[3], c[4], c[5]);
 }

@@ -1,13 +1,11 @@
-/* qrh_internal.h - declarations shared inside the library (not installed).
- * Internal names use the qrhi_ prefix and are not exported from libqrhyper.so. */
+/* qrh_internal.h - declarations shared inside the library, its tests and its CLI (not
+ * installed). Internal names use the qrhi_ prefix and are not exported from
+ * libqrhyper.so (src/libqrhyper.map). */
 #ifndef QRH_INTERNAL_H
 #define QRH_INTERNAL_H
 
-#include "qrh_types.h"
-#include "qrh_kinematics.h"
-#include "qrh_cases.h"
-#include "qrh_model.h"
-#include "qrh_eval.h"
+#include "qrhyper/qrhyper.h"
+#include "qrhyper/model.h"
 
 /* det F <= QRH_SINGULAR_TOL |f1||f2||f3| (Hadamard's bound) counts as det F <= 0: such a
  * determinant has no correct digit in double precision. */
@@ -21,35 +19,104 @@
 #define QRH_UNROLL(n)
 #endif
 
-/* Real instances of the kernel templates. */
+/* ---- errors (src/core/error.c) ---- */
+/* Fill err (if non-NULL) with code and a printf-style message; returns code. Safe in the
+ * per-point path (vsnprintf into the caller's buffer). */
+int qrhi_error_set(qrh_error *err, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* ---- parameters and registry (src/core/models.c) ---- */
+/* The core's row of the volumetric modulus (parameter qrh_model_nparam(t) - 1). */
+extern const qrh_param_info qrhi_kappa_row;
+/* Number of the model's own rows (kappa excluded) and index of kappa in a material's p. */
+static inline int qrhi_kappa_index(const qrh_model_type *t) { return t->nparam; }
+
+/* ---- kinematics (src/core/kinematics.c) ---- */
 int qrhi_qr_gs(const double F[9], double Q[9], double r[6]);
 int qrhi_qr_lapack(const double F[9], double Q[9], double r[6]);
+double qrhi_det3(const double a[9]);
+int qrhi_all_finite(const double *x, int n);
+/* R = chol(C) for symmetric C (Voigt c[6]): NONFINITE, DOMAIN (not positive definite). */
+int qrhi_cholesky(const double c[6], double r[6], qrh_error *err);
+
+/* ---- cases (src/core/cases.c) ---- */
+qrh_case_shape qrhi_case_shape_of(const qrh_case *c);
+/* Parameter map: v = (J, l1, l2, l3, g12, g13, g23) of R (r[6]); dv (may be NULL): 7x6,
+ * dv[6k + a] = d v_k / d r_a; d2v (may be NULL, needs dv): 7x6x6,
+ * d2v[36k + 6a + b] = d2 v_k / d r_a d r_b. R_ii > 0 is the caller's precondition. */
 void qrhi_case_params(qrh_case_shape s, const double r[6], double v[7], double dv[42],
                       double d2v[252]);
+
+/* ---- evaluation (src/core/eval.c) ---- */
 int qrhi_eval(const qrh_material *m, const double F[9], unsigned want, qrh_point *out,
               qrh_error *err);
-/* Evaluate the model at F = R in the material Q frame: energy, QR variables, Kirchhoff
- * stress tau_hat and (if ctau non-NULL) the Jaumann tangent J*DDSDDE, all in the Q frame. */
-int qrhi_eval_qframe(const qrh_material *m, const double r[6], double *W, double v[7],
-                     double tau[6], double ctau[36]);
-
-/* The generic route only (v non-NULL), bypassing a model's fused separable form: the
- * reference the fused route is tested against. */
-int qrhi_eval_qframe_generic(const qrh_material *m, const double r[6], double *W,
-                             double v[7], double tau[6], double ctau[36]);
-
-/* DDSDDE at F = I in the material frame (axes ignored), src/moduli.c. */
+/* The model at F = R in the material Q frame: energy, QR variables (v may be NULL),
+ * Kirchhoff stress tau_hat and, when ctau is non-NULL, the Jaumann tangent J * DDSDDE,
+ * all in the Q frame; p = the material's parameters (m->p). Returns QRH_OK or the route's
+ * status (DOMAIN where the energy is undefined). */
+int qrhi_eval_qframe(const qrh_material *m, const double *p, const double r[6], double *W,
+                     double v[7], double tau[6], double ctau[36]);
+/* The generic chain rule through the case's parameter map (v non-NULL), the reference
+ * the fused routes are tested against: QR_ENERGY models as they are, QR_SEPARABLE models
+ * through the gradient and Hessian in v derived from their terms; other routes as
+ * qrhi_eval_qframe. */
+int qrhi_eval_qframe_generic(const qrh_material *m, const double *p, const double r[6],
+                             double *W, double v[7], double tau[6], double ctau[36]);
+/* qrh_eval_cauchy through qrhi_eval_qframe_generic (the reference route; bench, tests). */
+int qrhi_eval_cauchy_generic(const qrh_material *m, const double F[9], double *W,
+                             double sigma[6], double ddsdde[36], qrh_error *err);
+/* Total-Lagrangian full record from C (Voigt c[6], global frame): J, lambda, gamma,
+ * energy, R, pk2 and (QRH_WANT_MATERIAL) material; tau and cauchy for F = R (Q = I). */
+int qrhi_eval_C(const qrh_material *m, const double c[6], unsigned want, qrh_point *out,
+                qrh_error *err);
+/* Static condensation of the 33 row and column out of a 6x6 tangent (plane stress). */
+void qrhi_plane_stress_condense(const double t[36], double out[36]);
+/* DDSDDE at F = I in the material frame (axes ignored; src/core/moduli.c). */
 int qrhi_identity_tangent(const qrh_material *m, double D[36], qrh_error *err);
 
-/* Dense helpers. */
-void qrhi_sym_push(const double A[9], double M[36]);
+/* ---- the complex-step instance (same templates, double _Complex) ---- */
+typedef struct qrhi_point_cx { /* mirror of qrh_point */
+  qrh_cx J, lambda[3], gamma[3], energy;
+  qrh_cx Q[9], R[6];
+  qrh_cx tau[6], cauchy[6], pk2[6];
+  qrh_cx ddsdde[36], spatial[36], material[36];
+} qrhi_point_cx;
+/* Full evaluation at complex F (Gram-Schmidt QR) with complex parameters p (m->nparam
+ * values in the material's order; NULL: m->p). QRH_ERR_UNSUPPORTED when the model has no
+ * complex instance. */
+int qrhi_eval_cx(const qrh_material *m, const qrh_cx *p, const qrh_cx F[9], unsigned want,
+                 qrhi_point_cx *out, qrh_error *err);
+int qrhi_qr_gs_cx(const qrh_cx F[9], qrh_cx Q[9], qrh_cx r[6]);
+void qrhi_case_params_cx(qrh_case_shape s, const qrh_cx r[6], qrh_cx v[7], qrh_cx dv[42],
+                         qrh_cx d2v[252]);
+
+/* ---- dense helpers (src/core/eval_t.h; row-major 3x3, canonical Voigt) ---- */
+void qrhi_sym_push(const double A[9], double M[36]); /* (A X A^T)_voigt = M X_voigt */
 void qrhi_tangent_rotate(const double M[36], const double t[36], double out[36]);
 void qrhi_tangent_rotate_sym(const double M[36], const double t[36], double s, double out[36]);
 void qrhi_mat3_mul(const double a[9], const double b[9], double c[9]);
 void qrhi_mat3_transpose(const double a[9], double t[9]);
 void qrhi_upper_inverse(const double r[6], double rinv[9]);
 void qrhi_sym6_mul(const double M[36], const double x[6], double y[6]);
-int qrhi_all_finite(const double *x, int n);
+/* c = ctau - 1/2 (d_ik t_jl + t_ik d_jl + d_il t_jk + t_il d_jk): Jaumann -> Truesdell. */
 void qrhi_jaumann_to_spatial(const double tau[6], const double ctau[36], double c[36]);
+
+/* ---- fitting internals (src/fit/forward.c), used by the tests ---- */
+/* Uniaxial detail: also the lateral stretch a2 (a3 = 1/(l a2)) and the Newton count. */
+int qrhi_fit_uniaxial(const qrh_material *m, double l, unsigned long dmask, double *P11,
+                      double *dP, double *a2, int *iters, qrh_error *err);
+/* Independent compressible route: F = diag(l, a2, a3), sigma22 = sigma33 = 0 by Newton
+ * with DDSDDE; P11 = J sigma11 / l. */
+int qrhi_fit_uniaxial_compressible(const qrh_material *m, double l, double *P11, double *a2,
+                                   double *a3, qrh_error *err);
+
+/* ---- mixed driver internals (src/driver/mixed.c) ---- */
+/* The Jacobian d sigma_k / d x_b of the free components at F (n x n row major) from
+ * pt->ddsdde and pt->cauchy; returns n, or -1 when the pattern counts differ. */
+int qrhi_mixed_jacobian(const qrh_mixed_bc *bc, const double F[9], const qrh_point *pt,
+                        double *jac);
 
 #endif

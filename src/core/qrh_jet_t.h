@@ -4,8 +4,7 @@
  * A jet holds a value, its gradient and its Hessian with respect to
  * v = (J, l1, l2, l3, g12, g13, g23). Arithmetic on jets is exact (no truncation), so
  * an energy written with jets delivers W, dW/dv and d2W/dv2 to round-off. Used by
- * non-separable QR models (qr-neo-hookean, qr-mooney-rivlin); separable models code
- * their (diagonal) derivatives by hand.
+ * QR_ENERGY models (qr-mooney-rivlin); separable models give scalar derivatives.
  */
 #define QJET QFN(qrhi_jet)
 typedef struct QJET {
@@ -75,11 +74,12 @@ static inline QJET QFN(qrhi_jet_exp)(QJET a) {
 static inline QJET QFN(qrhi_jet_log)(QJET a) {
   return QFN(qrhi_jet_chain)(a, QLOG(a.v), 1.0 / a.v, -1.0 / (a.v * a.v));
 }
-/* Copy a jet's value, gradient, Hessian into an energy's outputs (g, H may be NULL). */
-static inline void QFN(qrhi_jet_out)(QJET a, QS *W, QS g[7], QS H[49]) {
-  *W = a.v;
+/* Add a jet's value, gradient, Hessian to an energy's outputs (g, H may be NULL): the
+ * outputs of the QR_ENERGY route arrive holding the volumetric part (qrhyper/model.h). */
+static inline void QFN(qrhi_jet_add_to)(QJET a, QS *W, QS g[7], QS H[49]) {
+  *W += a.v;
   if (g)
-    for (int k = 0; k < 7; k++) g[k] = a.g[k];
+    for (int k = 0; k < 7; k++) g[k] += a.g[k];
   if (H)
-    for (int k = 0; k < 49; k++) H[k] = a.h[k];
+    for (int k = 0; k < 49; k++) H[k] += a.h[k];
 }

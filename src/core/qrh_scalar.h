@@ -5,9 +5,11 @@
  * double _Complex (names suffixed _cx). Inside a template use only these macros for
  * arithmetic that must stay analytic: QABS is the sign-based absolute value (|x| of the
  * real part times x's sign), never cabs; comparisons go through QRE.
- * QVEXP(n, x, e, em1): e^x and e^x - 1 of n arguments at once (src/qrh_vexp.h).
- * QMAT is the material type: qrh_material (double parameters) or qrhi_material_cx
- * (complex parameters: complex step with respect to model parameters, used by fitting).
+ * QVEXP(n, x, e, em1): e^x and e^x - 1 of n arguments at once (src/core/qrh_vexp.h).
+ * Parameters travel separately from the material (const QS *p: the model's parameters,
+ * then kappa), so the complex instance takes complex parameters (complex step in
+ * parameter space, used by the fitter) with the same qrh_material for the discrete data.
+ * QSEPT is the record of the separable route (qrhyper/model.h).
  */
 #undef QS
 #undef QFN
@@ -19,9 +21,10 @@
 #undef QEXPM1
 #undef QPOW
 #undef QCBRT
+#undef QSINH
+#undef QCOSH
 #undef QABS
 #undef QPOINT
-#undef QMAT
 #undef QSEPT
 #undef QEXPM1_FAST
 #undef QVEXP
@@ -38,9 +41,10 @@
 #define QEXPM1(x) (cexp(x) - 1.0)
 #define QPOW cpow
 #define QCBRT(x) cpow((x), 1.0 / 3.0)
+#define QSINH csinh
+#define QCOSH ccosh
 #define QPOINT qrhi_point_cx
-#define QMAT qrhi_material_cx
-#define QSEPT qrhi_sep_terms_cx
+#define QSEPT qrh_sep_terms_cx
 #define QVEXP qrhi_vexp_cx
 #else
 #include <math.h>
@@ -54,8 +58,9 @@
 #define QEXPM1 expm1
 #define QPOW pow
 #define QCBRT cbrt
+#define QSINH sinh
+#define QCOSH cosh
 #define QPOINT qrh_point
-#define QMAT qrh_material
 #define QSEPT qrh_sep_terms
 #define QVEXP qrhi_vexp
 #endif

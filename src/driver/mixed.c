@@ -1,4 +1,4 @@
-/* driver_mixed.c - mixed-boundary material-point solver (include/qrh_driver.h).
+/* mixed.c - mixed-boundary material-point solver (qrhyper.h: qrh_mixed_newton, qrh_mixed_solve).
  *
  * Newton on the prescribed Cauchy stress components with the exact Jacobian from the
  * Jaumann tangent (THEORY.md section 5):
@@ -10,8 +10,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "qrh_driver.h"
-#include "qrh_kinematics.h"
+#include "qrh_internal.h"
 
 static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
 
@@ -58,7 +57,7 @@ static int inverse3(const double a[9], double inv[9]) {
   return 0;
 }
 
-int qrh_mixed_jacobian(const qrh_mixed_bc *bc, const double F[9], const qrh_point *pt,
+int qrhi_mixed_jacobian(const qrh_mixed_bc *bc, const double F[9], const qrh_point *pt,
                        double *jac) {
   int idx[9], row[6];
   if (!bc || !F || !pt || !jac) return -1;
@@ -175,34 +174,34 @@ static double quad_constant(const qrh_mixed_info *in) {
 int qrh_mixed_newton(const qrh_material *m, const qrh_mixed_bc *bc, const double target[6],
                      double F[9], qrh_point *pt_out, qrh_mixed_info *info_out, qrh_error *err) {
   if (!m || !bc || !F || (!target && bc->s_fixed))
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed solve: NULL material, pattern, target or F");
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed solve: NULL material, pattern, target or F");
   if (bc->convention != QRH_MIXED_UPPER && bc->convention != QRH_MIXED_SYMMETRIC)
-    return qrh_error_set(err, QRH_ERR_ARG,
+    return qrhi_error_set(err, QRH_ERR_ARG,
                          "mixed solve: convention %d is not 0 (upper) or 1 (symmetric)",
                          bc->convention);
   if ((bc->f_fixed & ~QRH_MIXED_FALL) || (bc->s_fixed & ~0x3fu))
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed solve: f_fixed 0x%x or s_fixed 0x%x has bits "
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed solve: f_fixed 0x%x or s_fixed 0x%x has bits "
                          "outside 0x1ff / 0x3f", bc->f_fixed, bc->s_fixed);
   int idx[9], row[6];
   int n = free_list(bc, idx), ns = stress_list(bc->s_fixed, row);
   if (n < 0)
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed solve: symmetric convention with F "
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed solve: symmetric convention with F "
                          "components below the diagonal prescribed (they are tied to the upper ones)");
   if (n != ns)
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed solve: %d free F components but %d prescribed "
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed solve: %d free F components but %d prescribed "
                          "stress components (must be equal)", n, ns);
   double rtol = bc->rtol > 0 ? bc->rtol : 1e-12, atol = bc->atol > 0 ? bc->atol : 0;
   int maxit = bc->maxit > 0 ? bc->maxit : 25;
   if (maxit > QRH_MIXED_MAXIT || !(rtol < 1) || !isfinite(atol))
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed solve: maxit %d outside [1, %d] or rtol %g not "
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed solve: maxit %d outside [1, %d] or rtol %g not "
                          "in (0, 1) or atol not finite", maxit, QRH_MIXED_MAXIT, rtol);
   static const double zero6[6] = {0};
   if (!target) target = zero6;
   for (int k = 0; k < 9; k++)
-    if (!isfinite(F[k])) return qrh_error_set(err, QRH_ERR_NONFINITE, "mixed solve: F[%d] = %g", k, F[k]);
+    if (!isfinite(F[k])) return qrhi_error_set(err, QRH_ERR_NONFINITE, "mixed solve: F[%d] = %g", k, F[k]);
   for (int a = 0; a < n; a++)
     if (!isfinite(target[row[a]]))
-      return qrh_error_set(err, QRH_ERR_NONFINITE, "mixed solve: target sigma[%d] = %g", row[a],
+      return qrhi_error_set(err, QRH_ERR_NONFINITE, "mixed solve: target sigma[%d] = %g", row[a],
                            target[row[a]]);
 
   qrh_mixed_info info;
@@ -224,12 +223,12 @@ int qrh_mixed_newton(const qrh_material *m, const qrh_mixed_bc *bc, const double
     }
     if (info.iterations >= maxit) break;
     double jac[36], rhs[6], dx[6];
-    if (qrh_mixed_jacobian(bc, F, &pt, jac) != n) break;
+    if (qrhi_mixed_jacobian(bc, F, &pt, jac) != n) break;
     for (int a = 0; a < n; a++) rhs[a] = -r[a];
     if (solve_small(n, jac, rhs, dx)) {
       if (pt_out) *pt_out = pt;
       if (info_out) *info_out = info;
-      return qrh_error_set(err, QRH_ERR_NOCONV, "mixed solve: singular Jacobian (a free F "
+      return qrhi_error_set(err, QRH_ERR_NOCONV, "mixed solve: singular Jacobian (a free F "
                            "component the prescribed stresses do not determine)");
     }
     double xmax = 1, dmax = 0;
@@ -245,7 +244,7 @@ int qrh_mixed_newton(const qrh_material *m, const qrh_mixed_bc *bc, const double
       memcpy(Ft, F, sizeof Ft);
       for (int b = 0; b < n; b++) Ft[idx[b]] += fac * dx[b];
       symmetrize(bc->convention, Ft);
-      if (qrh_det3(Ft) > 0 && qrh_eval(m, Ft, QRH_WANT_DDSDDE, &ptt, NULL) == QRH_OK) {
+      if (qrhi_det3(Ft) > 0 && qrh_eval(m, Ft, QRH_WANT_DDSDDE, &ptt, NULL) == QRH_OK) {
         ok = 1;
         break;
       }
@@ -270,7 +269,7 @@ int qrh_mixed_newton(const qrh_material *m, const qrh_mixed_bc *bc, const double
   if (pt_out) *pt_out = pt;
   if (info_out) *info_out = info;
   if (status)
-    return qrh_error_set(err, QRH_ERR_NOCONV, "mixed solve: no convergence in %d Newton "
+    return qrhi_error_set(err, QRH_ERR_NOCONV, "mixed solve: no convergence in %d Newton "
                          "iterations (residual %.3g > tol %.3g stress units)", info.iterations,
                          rn, info.tol);
   return QRH_OK;
@@ -279,13 +278,13 @@ int qrh_mixed_newton(const qrh_material *m, const qrh_mixed_bc *bc, const double
 int qrh_mixed_solve(const qrh_material *m, const qrh_mixed_path *path, qrh_mixed_callback cb,
                     void *ctx, qrh_error *err) {
   if (!m || !path || !path->t || !path->F || (!path->sigma && path->bc.s_fixed))
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed path: NULL material, path, t, F or sigma");
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed path: NULL material, path, t, F or sigma");
   if (path->npoints < 1 || path->nsub < 1)
-    return qrh_error_set(err, QRH_ERR_ARG, "mixed path: npoints %d and nsub %d must be >= 1",
+    return qrhi_error_set(err, QRH_ERR_ARG, "mixed path: npoints %d and nsub %d must be >= 1",
                          path->npoints, path->nsub);
   for (int p = 0; p < path->npoints; p++) {
     if (!isfinite(path->t[p]) || (p > 0 && !(path->t[p] > path->t[p - 1])))
-      return qrh_error_set(err, QRH_ERR_ARG, "mixed path: time %d (%g) not finite or not "
+      return qrhi_error_set(err, QRH_ERR_ARG, "mixed path: time %d (%g) not finite or not "
                            "increasing", p, path->t[p]);
   }
   qrh_mixed_step s;
@@ -317,7 +316,7 @@ int qrh_mixed_solve(const qrh_material *m, const qrh_mixed_path *path, qrh_mixed
     qrh_error e;
     int st = qrh_mixed_newton(m, &path->bc, s.target, s.F, &s.pt, &s.info, &e);
     if (st)
-      return qrh_error_set(err, st, "step %d (t = %g): %s", k, s.t, e.msg);
+      return qrhi_error_set(err, st, "step %d (t = %g): %s", k, s.t, e.msg);
     if (cb && cb(&s, ctx)) return QRH_OK;
   }
   return QRH_OK;

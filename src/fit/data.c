@@ -1,4 +1,4 @@
-/* fit_data.c - test-curve CSV reader with line-numbered validation (qrh_fit.h).
+/* data.c - test-curve CSV reader with line-numbered validation (qrhyper.h: qrh_fit_data_*).
  * Data layout as in THEORY.md section 8: header line, then "x,y" rows; x is the stretch
  * (tension, compression) or the amount of shear, y the nominal stress. */
 #include <ctype.h>
@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "qrh_fit.h"
+#include "qrh_internal.h"
 
 static const char *const mode_names[QRH_FIT_NMODES] = {"tension", "compression", "shear"};
 
@@ -83,7 +83,7 @@ static int check_values(const char *label, int mode, int n, const double *x, con
                         const int *line, qrh_error *err) {
   const char *mn = qrh_fit_mode_name(mode);
   if (n < 3)
-    return qrh_error_set(err, QRH_ERR_DATA,
+    return qrhi_error_set(err, QRH_ERR_DATA,
                          "%s: %d data point%s in a %s file (at least 3 required)", label, n,
                          n == 1 ? "" : "s", mn);
   int wrong_sign = 0, signed_pts = 0, first_wrong = -1;
@@ -91,21 +91,21 @@ static int check_values(const char *label, int mode, int n, const double *x, con
     int ln = line ? line[k] : k + 1;
     const char *where = line ? "line" : "point";
     if (!isfinite(x[k]) || !isfinite(y[k]))
-      return qrh_error_set(err, QRH_ERR_DATA, "%s:%s %d: non-finite value (%g, %g)", label,
+      return qrhi_error_set(err, QRH_ERR_DATA, "%s:%s %d: non-finite value (%g, %g)", label,
                            where, ln, x[k], y[k]);
     if (mode != QRH_FIT_SHEAR) {
       if (x[k] <= 0)
-        return qrh_error_set(err, QRH_ERR_DATA,
+        return qrhi_error_set(err, QRH_ERR_DATA,
                              "%s:%s %d: stretch %g <= 0 (stretches must be positive; columns "
                              "swapped or a shear file given as --%s?)",
                              label, where, ln, x[k], mn);
       if (mode == QRH_FIT_TENSION && x[k] < 1.0 - 1e-12)
-        return qrh_error_set(err, QRH_ERR_DATA,
+        return qrhi_error_set(err, QRH_ERR_DATA,
                              "%s:%s %d: stretch %g < 1 in a tension file (compression data "
                              "given as --tension?)",
                              label, where, ln, x[k]);
       if (mode == QRH_FIT_COMPRESSION && x[k] > 1.0 + 1e-12)
-        return qrh_error_set(err, QRH_ERR_DATA,
+        return qrhi_error_set(err, QRH_ERR_DATA,
                              "%s:%s %d: stretch %g > 1 in a compression file (tension data "
                              "given as --compression?)",
                              label, where, ln, x[k]);
@@ -122,7 +122,7 @@ static int check_values(const char *label, int mode, int n, const double *x, con
   }
   if (signed_pts > 0 && 2 * wrong_sign > signed_pts) {
     int k = first_wrong;
-    return qrh_error_set(err, QRH_ERR_DATA,
+    return qrhi_error_set(err, QRH_ERR_DATA,
                          "%s:%s %d: %d of %d stresses have the wrong sign for %s (nominal "
                          "stress %g at %s %g; expected %s)",
                          label, line ? "line" : "point", line ? line[k] : k + 1, wrong_sign,
@@ -151,14 +151,14 @@ static int store(qrh_fit_data *d, int mode, int n, const double *x, const double
 
 int qrh_fit_data_set(qrh_fit_data *d, int mode, int n, const double *x, const double *y,
                      qrh_error *err) {
-  if (!d) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_set: NULL data");
+  if (!d) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_set: NULL data");
   memset(d, 0, sizeof *d);
   if (!qrh_fit_mode_name(mode))
-    return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_set: unknown mode %d", mode);
-  if (n > 0 && (!x || !y)) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_set: NULL x/y");
+    return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_set: unknown mode %d", mode);
+  if (n > 0 && (!x || !y)) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_set: NULL x/y");
   int st = check_values("data", mode, n, x, y, NULL, err);
   if (st) return st;
-  if (!store(d, mode, n, x, y)) return qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+  if (!store(d, mode, n, x, y)) return qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
   snprintf(d->xname, sizeof d->xname, "%s", mode == QRH_FIT_SHEAR ? "shear" : "stretch");
   snprintf(d->yname, sizeof d->yname, "nominal_stress");
   return QRH_OK;
@@ -166,18 +166,18 @@ int qrh_fit_data_set(qrh_fit_data *d, int mode, int n, const double *x, const do
 
 int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_data *d,
                        qrh_error *err) {
-  if (!d) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_parse: NULL data");
+  if (!d) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_parse: NULL data");
   memset(d, 0, sizeof *d);
   if (!label) label = "data";
   const char *mn = qrh_fit_mode_name(mode);
-  if (!mn) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_parse: unknown mode %d", mode);
-  if (!text) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_parse: NULL text");
+  if (!mn) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_parse: unknown mode %d", mode);
+  if (!text) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_parse: NULL text");
   int cap = 64, n = 0, lineno = 0, have_header = 0, st = QRH_OK;
   double *x = malloc(sizeof(double) * (size_t)cap), *y = malloc(sizeof(double) * (size_t)cap);
   int *ln = malloc(sizeof(int) * (size_t)cap);
   char buf[1024];
   if (!x || !y || !ln) {
-    st = qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+    st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
     goto done;
   }
   const char *p = text;
@@ -186,7 +186,7 @@ int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_da
     size_t len = e ? (size_t)(e - p) : strlen(p);
     lineno++;
     if (len >= sizeof buf) {
-      st = qrh_error_set(err, QRH_ERR_DATA, "%s:line %d: line longer than %d characters",
+      st = qrhi_error_set(err, QRH_ERR_DATA, "%s:line %d: line longer than %d characters",
                          label, lineno, (int)sizeof buf - 1);
       goto done;
     }
@@ -203,14 +203,14 @@ int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_da
     if (!have_header) {
       double v;
       if (nf >= 1 && parse_num(f[0], &v)) {
-        st = qrh_error_set(err, QRH_ERR_DATA,
+        st = qrhi_error_set(err, QRH_ERR_DATA,
                            "%s:line %d: header line required (e.g. \"%s,nominal_stress_kPa\"),"
                            " got numbers",
                            label, lineno, mode == QRH_FIT_SHEAR ? "shear" : "stretch");
         goto done;
       }
       if (nf != 2) {
-        st = qrh_error_set(err, QRH_ERR_DATA,
+        st = qrhi_error_set(err, QRH_ERR_DATA,
                            "%s:line %d: header has %d columns (expected 2: x, nominal stress)",
                            label, lineno, nf);
         goto done;
@@ -218,21 +218,21 @@ int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_da
       snprintf(d->xname, sizeof d->xname, "%s", f[0]);
       snprintf(d->yname, sizeof d->yname, "%s", f[1]);
       if (is_stress_name(f[0]) && (is_stretch_name(f[1]) || is_shear_name(f[1]))) {
-        st = qrh_error_set(err, QRH_ERR_DATA,
+        st = qrhi_error_set(err, QRH_ERR_DATA,
                            "%s:line %d: columns swapped: header '%s,%s' (expected x first, "
                            "nominal stress second)",
                            label, lineno, f[0], f[1]);
         goto done;
       }
       if (mode != QRH_FIT_SHEAR && is_shear_name(f[0])) {
-        st = qrh_error_set(err, QRH_ERR_DATA,
+        st = qrhi_error_set(err, QRH_ERR_DATA,
                            "%s:line %d: column '%s' is a shear amount, but the file was given "
                            "as --%s (use --shear)",
                            label, lineno, f[0], mn);
         goto done;
       }
       if (mode == QRH_FIT_SHEAR && is_stretch_name(f[0])) {
-        st = qrh_error_set(err, QRH_ERR_DATA,
+        st = qrhi_error_set(err, QRH_ERR_DATA,
                            "%s:line %d: column '%s' is a stretch, but the file was given as "
                            "--shear (use --tension or --compression)",
                            label, lineno, f[0]);
@@ -242,19 +242,19 @@ int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_da
       continue;
     }
     if (nf != 2) {
-      st = qrh_error_set(err, QRH_ERR_DATA, "%s:line %d: %d fields (expected 2: %s, %s)",
+      st = qrhi_error_set(err, QRH_ERR_DATA, "%s:line %d: %d fields (expected 2: %s, %s)",
                          label, lineno, nf, d->xname, d->yname);
       goto done;
     }
     double v[2];
     for (int k = 0; k < 2; k++) {
       if (!parse_num(f[k], &v[k])) {
-        st = qrh_error_set(err, QRH_ERR_DATA, "%s:line %d: field %d ('%s') is not a number",
+        st = qrhi_error_set(err, QRH_ERR_DATA, "%s:line %d: field %d ('%s') is not a number",
                            label, lineno, k + 1, f[k]);
         goto done;
       }
       if (!isfinite(v[k])) {
-        st = qrh_error_set(err, QRH_ERR_DATA, "%s:line %d: field %d ('%s') is not finite",
+        st = qrhi_error_set(err, QRH_ERR_DATA, "%s:line %d: field %d ('%s') is not finite",
                            label, lineno, k + 1, f[k]);
         goto done;
       }
@@ -268,7 +268,7 @@ int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_da
       int *nl = realloc(ln, sizeof(int) * (size_t)cap);
       if (nl) ln = nl;
       if (!nx || !ny || !nl) {
-        st = qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+        st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
         goto done;
       }
     }
@@ -278,12 +278,12 @@ int qrh_fit_data_parse(const char *text, const char *label, int mode, qrh_fit_da
     n++;
   }
   if (!have_header) {
-    st = qrh_error_set(err, QRH_ERR_DATA,
+    st = qrhi_error_set(err, QRH_ERR_DATA,
                        "%s: empty file (expected a header line and at least 3 rows)", label);
     goto done;
   }
   st = check_values(label, mode, n, x, y, ln, err);
-  if (st == QRH_OK && !store(d, mode, n, x, y)) st = qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+  if (st == QRH_OK && !store(d, mode, n, x, y)) st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
 done:
   free(x);
   free(y);
@@ -295,18 +295,18 @@ done:
 }
 
 int qrh_fit_data_read(const char *path, int mode, qrh_fit_data *d, qrh_error *err) {
-  if (!d) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_read: NULL data");
+  if (!d) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_read: NULL data");
   memset(d, 0, sizeof *d);
-  if (!path) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_data_read: NULL path");
+  if (!path) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_data_read: NULL path");
   FILE *f = fopen(path, "rb");
-  if (!f) return qrh_error_set(err, QRH_ERR_ARG, "%s: cannot open (%s)", path, strerror(errno));
+  if (!f) return qrhi_error_set(err, QRH_ERR_ARG, "%s: cannot open (%s)", path, strerror(errno));
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap);
   int st = QRH_OK;
   while (buf) {
     if (n + 1 >= cap) {
       if (cap > ((size_t)64 << 20)) {
-        st = qrh_error_set(err, QRH_ERR_DATA, "%s: file larger than 64 MiB", path);
+        st = qrhi_error_set(err, QRH_ERR_DATA, "%s: file larger than 64 MiB", path);
         break;
       }
       char *nb = realloc(buf, cap * 2);
@@ -319,11 +319,11 @@ int qrh_fit_data_read(const char *path, int mode, qrh_fit_data *d, qrh_error *er
     if (r == 0) break;
   }
   fclose(f);
-  if (!buf) return qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+  if (!buf) return qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
   if (st == QRH_OK) {
     buf[n] = '\0';
     if (memchr(buf, '\0', n))
-      st = qrh_error_set(err, QRH_ERR_DATA, "%s: binary file (NUL byte), expected CSV text", path);
+      st = qrhi_error_set(err, QRH_ERR_DATA, "%s: binary file (NUL byte), expected CSV text", path);
     else
       st = qrh_fit_data_parse(buf, path, mode, d, err);
   }

@@ -12,8 +12,6 @@
 #include <string.h>
 
 #include "qrh_internal.h"
-#include "qrh_cx.h"
-#include "qrh_fit.h"
 
 #define FIT_CX_H 1e-30
 #define FIT_NEWTON_MAX 60
@@ -26,24 +24,22 @@ static void diag_F(double a1, double a2, double a3, double F[9]) {
 /* Cauchy stress derivatives dsig[6] with respect to parameter j at F (complex step). */
 static int dsigma_dp(const qrh_material *m, const double F[9], int j, double dsig[6],
                      qrh_error *err) {
-  double pim[QRH_MAX_PARAMS] = {0};
-  pim[j] = FIT_CX_H;
-  qrhi_material_cx mc;
-  qrhi_material_cx_from(m, pim, &mc);
+  qrh_cx pc_[QRH_MAX_PARAMS];
+  for (int k = 0; k < m->nparam; k++) pc_[k] = qrhi_cmplx(m->p[k], k == j ? FIT_CX_H : 0.0);
   qrh_cx Fc[9];
   for (int k = 0; k < 9; k++) Fc[k] = F[k];
   qrhi_point_cx pc;
-  int st = qrhi_eval_cx(&mc, Fc, 0, &pc, err);
+  int st = qrhi_eval_cx(m, pc_, Fc, 0, &pc, err);
   if (st != QRH_OK) return st;
   for (int k = 0; k < 6; k++) dsig[k] = cimag(pc.cauchy[k]) / FIT_CX_H;
   return QRH_OK;
 }
 
-int qrh_fit_uniaxial(const qrh_material *m0, double l, unsigned long dmask, double *P11,
+int qrhi_fit_uniaxial(const qrh_material *m0, double l, unsigned long dmask, double *P11,
                      double *dP, double *a2out, int *iters, qrh_error *err) {
-  if (!m0 || !m0->type || !P11) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_uniaxial: NULL argument");
+  if (!m0 || !m0->type || !P11) return qrhi_error_set(err, QRH_ERR_ARG, "qrhi_fit_uniaxial: NULL argument");
   if (!(l > 0) || !isfinite(l))
-    return qrh_error_set(err, QRH_ERR_DOMAIN, "uniaxial test: stretch %g must be finite and > 0", l);
+    return qrhi_error_set(err, QRH_ERR_DOMAIN, "uniaxial test: stretch %g must be finite and > 0", l);
   qrh_material m = *m0;
   m.has_axes = 0; /* test axes = material axes */
   const double lnl = log(l);
@@ -80,7 +76,7 @@ int qrh_fit_uniaxial(const qrh_material *m0, double l, unsigned long dmask, doub
     it++;
   }
   if (!conv)
-    return qrh_error_set(err, QRH_ERR_NOCONV,
+    return qrhi_error_set(err, QRH_ERR_NOCONV,
                          "uniaxial test at stretch %g: lateral stretch (sigma22 = sigma33) did "
                          "not converge in %d Newton steps (model %s)",
                          l, it, m.type->name);
@@ -101,7 +97,7 @@ int qrh_fit_uniaxial(const qrh_material *m0, double l, unsigned long dmask, doub
       double dr = ds[1] - ds[2], dla = 0;
       if (dr != 0) {
         if (!(fabs(drdla) > 0))
-          return qrh_error_set(err, QRH_ERR_NOCONV,
+          return qrhi_error_set(err, QRH_ERR_NOCONV,
                                "uniaxial test at stretch %g: singular lateral tangent", l);
         dla = -dr / drdla;
       }
@@ -113,7 +109,7 @@ int qrh_fit_uniaxial(const qrh_material *m0, double l, unsigned long dmask, doub
 
 static int fit_shear(const qrh_material *m0, double g, unsigned long dmask, double *P12,
                      double *dP, qrh_error *err) {
-  if (!isfinite(g)) return qrh_error_set(err, QRH_ERR_DOMAIN, "shear test: amount %g not finite", g);
+  if (!isfinite(g)) return qrhi_error_set(err, QRH_ERR_DOMAIN, "shear test: amount %g not finite", g);
   qrh_material m = *m0;
   m.has_axes = 0;
   double F[9] = {1, g, 0, 0, 1, 0, 0, 0, 1}; /* F = I + g e1 (x) e2, J = 1 */
@@ -135,24 +131,24 @@ static int fit_shear(const qrh_material *m0, double g, unsigned long dmask, doub
 
 int qrh_fit_response(const qrh_material *m, int mode, double x, unsigned long dmask,
                      double *P, double *dP, qrh_error *err) {
-  if (!m || !m->type || !P) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_response: NULL argument");
+  if (!m || !m->type || !P) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_response: NULL argument");
   switch (mode) {
     case QRH_FIT_TENSION:
     case QRH_FIT_COMPRESSION:
-      return qrh_fit_uniaxial(m, x, dmask, P, dP, NULL, NULL, err);
+      return qrhi_fit_uniaxial(m, x, dmask, P, dP, NULL, NULL, err);
     case QRH_FIT_SHEAR:
       return fit_shear(m, x, dmask, P, dP, err);
     default:
-      return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_response: unknown mode %d", mode);
+      return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_response: unknown mode %d", mode);
   }
 }
 
-int qrh_fit_uniaxial_compressible(const qrh_material *m0, double l, double *P11, double *a2,
+int qrhi_fit_uniaxial_compressible(const qrh_material *m0, double l, double *P11, double *a2,
                                   double *a3, qrh_error *err) {
   if (!m0 || !m0->type || !P11)
-    return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_uniaxial_compressible: NULL argument");
+    return qrhi_error_set(err, QRH_ERR_ARG, "qrhi_fit_uniaxial_compressible: NULL argument");
   if (!(l > 0) || !isfinite(l))
-    return qrh_error_set(err, QRH_ERR_DOMAIN, "uniaxial test: stretch %g must be finite and > 0", l);
+    return qrhi_error_set(err, QRH_ERR_DOMAIN, "uniaxial test: stretch %g must be finite and > 0", l);
   qrh_material m = *m0;
   m.has_axes = 0;
   double x[2] = {-0.5 * log(l), -0.5 * log(l)}; /* ln a2, ln a3 */
@@ -169,7 +165,7 @@ int qrh_fit_uniaxial_compressible(const qrh_material *m0, double l, double *P11,
       for (int k = 0; k < 2; k++) A[i][k] = D[6 * (i + 1) + (k + 1)] - s[i + 1];
     double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
     if (!(fabs(det) > 0) || !isfinite(det) || it >= 100)
-      return qrh_error_set(err, QRH_ERR_NOCONV,
+      return qrhi_error_set(err, QRH_ERR_NOCONV,
                            "compressible uniaxial test at stretch %g: lateral stretches did not "
                            "converge (model %s)",
                            l, m.type->name);
@@ -211,7 +207,7 @@ int qrh_fit_small_strain(const qrh_material *m0, double *G0, double *E0, qrh_err
 
 int qrh_fit_score(const qrh_material *m, const qrh_fit_data *d, double *r2, double *rmse,
                   qrh_error *err) {
-  if (!m || !d || d->n < 1) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_score: no data");
+  if (!m || !d || d->n < 1) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_score: no data");
   double mean = 0, ssr = 0, sst = 0;
   for (int i = 0; i < d->n; i++) mean += d->y[i];
   mean /= d->n;

@@ -1,4 +1,4 @@
-/* fit_lm.c - Levenberg-Marquardt fit of model parameters to test curves (qrh_fit.h).
+/* lm.c - Levenberg-Marquardt fit of model parameters to test curves (qrhyper.h: qrh_fit_run).
  *
  * Objective: f(p) = sum_m w_m sum_i (P_m(x_i; p) - y_i)^2 over the given modes, residuals
  * r_i = sqrt(w_m) (P - y). Parameters are mapped to unconstrained u (THEORY section 6
@@ -19,7 +19,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "qrh_fit.h"
 #include "qrh_internal.h"
 
 extern void dgels_(const char *trans, const int *m, const int *n, const int *nrhs, double *a,
@@ -108,8 +107,8 @@ static void params_of(const lm_ctx *c, const double *u, double *p) {
 
 static int make_material(const qrh_fit_problem *pb, const double *p, qrh_material *m,
                          qrh_error *err) {
-  int st = qrh_material_setup(m, pb->type, pb->kase, p, pb->type->nparam, err);
-  if (st == QRH_OK && pb->type->uses_vol) st = qrh_material_set_vol(m, pb->vol, err);
+  int st = qrh_material_setup(m, pb->type, pb->kase, p, qrh_model_nparam(pb->type), err);
+  if (st == QRH_OK) st = qrh_material_set_vol(m, pb->vol, err);
   return st;
 }
 
@@ -137,7 +136,7 @@ static int residuals(const lm_ctx *c, const double *p, const double *u, double *
       st = qrh_fit_response(&m, md, d->x[q], Jm ? mask : 0, &P, Jm ? dP : NULL, err);
       if (st != QRH_OK) return st;
       r[i] = sw * (P - d->y[q]);
-      if (!isfinite(r[i])) return qrh_error_set(err, QRH_ERR_DOMAIN, "non-finite residual");
+      if (!isfinite(r[i])) return qrhi_error_set(err, QRH_ERR_DOMAIN, "non-finite residual");
       if (Jm) {
         if (all_cols)
           for (int j = 0; j < c->np; j++) Jm[(size_t)j * c->mtot + i] = sw * dP[j];
@@ -304,33 +303,38 @@ static double data_slope(const qrh_fit_data *d) {
 static int is_stress_unit(const char *u) { return u && strstr(u, "Pa") != NULL; }
 
 int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) {
-  if (!pb || !pb->type || !res) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_run: NULL argument");
+  if (!pb || !pb->type || !res) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: NULL argument");
   memset(res, 0, sizeof *res);
   const qrh_model_type *T = pb->type;
+  if (!qrhi_model_has_cx(T)) /* the exact Jacobian is a complex step in the parameters */
+    return qrhi_error_set(err, QRH_ERR_UNSUPPORTED,
+                          "model %s has no complex-step instance: qrh_fit_run needs it for the "
+                          "exact Jacobian",
+                          T->name);
   lm_ctx c;
   memset(&c, 0, sizeof c);
   c.pb = pb;
-  c.np = T->nparam;
+  c.np = qrh_model_nparam(T);
   res->np = c.np;
   if (c.np > (int)(8 * sizeof(unsigned long)) || c.np > QRH_MAX_PARAMS)
-    return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_run: too many parameters (%d)", c.np);
+    return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: too many parameters (%d)", c.np);
   for (int md = 0; md < QRH_FIT_NMODES; md++)
     if (pb->data[md]) {
       if (pb->data[md]->mode != md || pb->data[md]->n < 3)
-        return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_run: %s data malformed", qrh_fit_mode_name(md));
+        return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: %s data malformed", qrh_fit_mode_name(md));
       if (!(pb->weight[md] > 0) || !isfinite(pb->weight[md]))
-        return qrh_error_set(err, QRH_ERR_ARG, "weight of %s = %g must be finite and > 0",
+        return qrhi_error_set(err, QRH_ERR_ARG, "weight of %s = %g must be finite and > 0",
                              qrh_fit_mode_name(md), pb->weight[md]);
       c.mtot += pb->data[md]->n;
       res->npts[md] = pb->data[md]->n;
     }
-  if (c.mtot == 0) return qrh_error_set(err, QRH_ERR_ARG, "qrh_fit_run: no data (give at least one mode)");
+  if (c.mtot == 0) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: no data (give at least one mode)");
   int nst = pb->nstarts < 1 ? 1 : pb->nstarts > QRH_FIT_MAX_STARTS ? QRH_FIT_MAX_STARTS : pb->nstarts;
 
   /* base point: example values, caller's starts, fixed values */
   double base[QRH_MAX_PARAMS];
   for (int j = 0; j < c.np; j++) {
-    const qrh_param_info *pi = &T->param[j];
+    const qrh_param_info *pi = qrh_model_param(T, j);
     base[j] = pb->fixed[j] ? pb->fix_value[j] : pb->has_start[j] ? pb->start[j] : pi->example;
     int st = qrh_param_check(pi, base[j], err);
     if (st != QRH_OK) return st;
@@ -372,7 +376,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
   for (int s = 0; s < QRH_FIT_MAX_STARTS && ns < nst; s++) {
     double *q = starts[ns];
     for (int j = 0; j < c.np; j++) {
-      const qrh_param_info *pi = &T->param[j];
+      const qrh_param_info *pi = qrh_model_param(T, j);
       q[j] = base[j];
       if (c.state[j] != QRH_FIT_FREE || pb->has_start[j]) continue;
       double v = base[j];
@@ -389,7 +393,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
     for (int t = 0; t < ns && !dup; t++) dup = memcmp(starts[t], q, sizeof(double) * (size_t)c.np) == 0;
     if (!dup) ns++;
   }
-  if (ns == 0) return qrh_error_set(err, QRH_ERR_NOCONV, "no admissible starting point");
+  if (ns == 0) return qrhi_error_set(err, QRH_ERR_NOCONV, "no admissible starting point");
 
   c.r = malloc(sizeof(double) * (size_t)c.mtot);
   c.rt = malloc(sizeof(double) * (size_t)c.mtot);
@@ -398,7 +402,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
   c.b = malloc(sizeof(double) * (size_t)(c.mtot + c.np));
   int st = QRH_OK;
   if (!c.r || !c.rt || !c.Jm || !c.A || !c.b) {
-    st = qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+    st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
     goto out;
   }
 
@@ -421,7 +425,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
         if (!(cn[j] <= 1e-10 * mx)) negl[j] = 0;
     }
     if (nvalid == 0) {
-      st = qrh_error_set(err, QRH_ERR_NOCONV, "model %s cannot be evaluated at any starting point",
+      st = qrhi_error_set(err, QRH_ERR_NOCONV, "model %s cannot be evaluated at any starting point",
                          T->name);
       goto out;
     }
@@ -442,7 +446,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
     c.lwork = info == 0 && wq > 1 ? (int)wq : mr * n + 64;
     c.work = malloc(sizeof(double) * (size_t)c.lwork);
     if (!c.work) {
-      st = qrh_error_set(err, QRH_ERR_ARG, "out of memory");
+      st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
       goto out;
     }
   }
@@ -455,7 +459,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
     memcpy(p0, starts[s], sizeof p0);
     for (int k = 0; k < c.nf; k++) {
       int j = c.idx[k];
-      make_xform(&T->param[j], &p0[j], &c.xf[j]);
+      make_xform(qrh_model_param(T, j), &p0[j], &c.xf[j]);
       u[k] = to_u(&c.xf[j], p0[j]);
     }
     res->start_cost[s] = HUGE_VAL;
@@ -486,7 +490,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
     }
   }
   if (res->best_start < 0) {
-    st = qrh_error_set(err, QRH_ERR_NOCONV, "model %s: every start failed to evaluate", T->name);
+    st = qrhi_error_set(err, QRH_ERR_NOCONV, "model %s: every start failed to evaluate", T->name);
     goto out;
   }
   {

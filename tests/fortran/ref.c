@@ -1,9 +1,9 @@
 /* ref.c - C-API reference for the Fortran UMAT caller (tests/fortran/umat_caller.f90):
  * the same material through qrh_material_setup + qrh_eval_cauchy / qrh_eval_pk2, converted to the
- * Fortran layouts here, independently of src/umat.c (THEORY.md section 5). */
+ * Fortran layouts here, independently of src/abaqus/umat.c (THEORY.md section 5). */
 #include <string.h>
 
-#include "qrhyper.h"
+#include "qrhyper/qrhyper.h"
 
 /* tl = 0: F (column-major 3x3) -> Cauchy stress, DDSDDE (Jaumann tangent / J);
  * tl = 1: E (Voigt, engineering shears) -> C = I + 2E -> S, dS/dE.

@@ -15,7 +15,8 @@ FUZZ_NAMES   := umat eval csv cli
 FUZZ_SANF    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS  := -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Wall -Wextra \
                 -Iinclude -Isrc/core -Isrc -Imodels -Isrc/cli $(FUZZ_SANF)
-FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o) $(FUZZ_DIR)/obj/src/cli/cli_common.o
+FUZZ_MODEL_OBJ := $(MODEL_SRC:%.c=$(FUZZ_DIR)/obj/%.o)
+FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o) $(FUZZ_MODEL_OBJ) $(FUZZ_DIR)/obj/src/cli/cli_common.o
 FUZZ_BINS    := $(FUZZ_NAMES:%=$(FUZZ_DIR)/fuzz_%)
 CHECK_TARGETS += fuzz-regress
 .PHONY: fuzz fuzz-regress fuzz-build
@@ -23,6 +24,11 @@ CHECK_TARGETS += fuzz-regress
 $(FUZZ_DIR)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+
+$(FUZZ_MODEL_OBJ): $(FUZZ_DIR)/obj/models/%.o: models/%.c src/core/model_instance.c
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -DQRH_MODEL_SOURCE='"$(notdir $<)"' \
+	  -MMD -MP -MT $@ -c src/core/model_instance.c -o $@
 
 $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_OBJ)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(FUZZ_LIB_OBJ) $(LDLIBS)

@@ -1,5 +1,5 @@
 /* fuzz_csv.c - libFuzzer target (2a): arbitrary bytes as CSV text through the fitting
- * data parser qrh_fit_data_parse (include/qrh_fit.h), first byte = test mode (including
+ * data parser qrh_fit_data_parse (src/fit/data.c), first byte = test mode (including
  * invalid ones). Invariants (abort = finding): on success n >= 3 and all x, y finite with
  * x > 0 for stretch modes; on error a message and an empty record. ASan checks the parser's
  * reads (the text is an exact-size heap copy) and LeakSanitizer its frees. */
@@ -7,8 +7,8 @@
 #include <stdlib.h>
 
 #include "fuzz_common.h"
-#include "qrhyper.h"
-#include "qrh_fit.h"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (size < 1) return 0;

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 
 #include "fuzz_common.h"
-#include "qrhyper.h"
+#include "qrh_internal.h"
 
 static void check(int st, const qrh_point *pt, const qrh_error *e, unsigned want) {
   if (st == QRH_OK) {
@@ -47,13 +47,13 @@ static void check_lean(int st, const qrh_error *e, double w, const double s[6],
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fuzz_in in = {data, size};
-  const qrh_model_type *t = qrh_models[fuzz_byte(&in, 0) % (unsigned)qrh_model_count()];
-  const qrh_case *c = &qrh_case_table[fuzz_byte(&in, 0) % QRH_NCASES];
+  const qrh_model_type *t = qrh_model_at(fuzz_byte(&in, 0) % (unsigned)qrh_model_count());
+  const qrh_case *c = qrh_case_at(fuzz_byte(&in, 0) % QRH_NCASES);
   const unsigned opt = fuzz_byte(&in, 0);
   double p[QRH_MAX_PARAMS];
-  int np = t->nparam;
+  int np = qrh_model_nparam(t);
   if (opt & 0x80) np = (int)(fuzz_byte(&in, 0) % (QRH_MAX_PARAMS + 1));
-  for (int k = 0; k < np; k++) p[k] = fuzz_double(&in, k < t->nparam ? t->param[k].example : 1.0);
+  for (int k = 0; k < np; k++) p[k] = fuzz_double(&in, k < qrh_model_nparam(t) ? qrh_model_param(t, k)->example : 1.0);
   qrh_material m;
   qrh_error e;
   if (qrh_material_setup(&m, t, c, p, np, &e) != QRH_OK) {
@@ -81,7 +81,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   for (int a = 0; a < 6; a++)
     cv[a] = F[0][vi[a]] * F[0][vj[a]] + F[0][3 + vi[a]] * F[0][3 + vj[a]] + F[0][6 + vi[a]] * F[0][6 + vj[a]];
   memset(&e, 0, sizeof e);
-  int st = qrh_eval_C(&m, cv, want, &pt[0], &e);
+  int st = qrhi_eval_C(&m, cv, want, &pt[0], &e);
   if (st == QRH_OK && !(fuzz_finite(pt[0].pk2, 6) && isfinite(pt[0].energy) &&
                         (!(want & QRH_WANT_MATERIAL) || fuzz_finite(pt[0].material, 36))))
     abort();

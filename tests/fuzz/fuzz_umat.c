@@ -1,5 +1,5 @@
 /* fuzz_umat.c - libFuzzer target (1): arbitrary bytes -> F (DFGRD1), PROPS, NPROPS, NTENS,
- * NDI, NSHR, NSTATV, CMNAME, STRAN, DSTRAN through umat_ (include/qrh_umat.h).
+ * NDI, NSHR, NSTATV, CMNAME, STRAN, DSTRAN through umat_ (src/abaqus/umat.c).
  * Every array is heap-allocated with exactly the size the arguments declare, so ASan
  * reports any access outside them. Invariants (abort = finding):
  *   - on success (PNEWDT untouched = 1): STRESS[0..NTENS) and SSE finite, DDSDDE finite;
@@ -11,8 +11,8 @@
 #include <stdlib.h>
 
 #include "fuzz_common.h"
-#include "qrhyper.h"
-#include "qrh_umat.h"
+#include "qrh_internal.h"
+#include "qrh_internal.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fuzz_in in = {data, size};
@@ -32,8 +32,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int nprops = (int)(b2 % 48);
   /* structured head: model, case and option bytes (sizes fixed before allocation) */
   const int structured = (flags & 1) && nprops >= 3;
-  const qrh_model_type *t = qrh_models[fuzz_byte(&in, 0) % (unsigned)qrh_model_count()];
-  const qrh_case *c = &qrh_case_table[fuzz_byte(&in, 0) % QRH_NCASES];
+  const qrh_model_type *t = qrh_model_at(fuzz_byte(&in, 0) % (unsigned)qrh_model_count());
+  const qrh_case *c = qrh_case_at(fuzz_byte(&in, 0) % QRH_NCASES);
   const unsigned opt = fuzz_byte(&in, 0);
   const int axes = (opt >> 2) & 1;
   if (structured && (flags & 2)) nprops = qrh_umat_nprops(t, axes); /* exact NPROPS */
@@ -47,14 +47,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (!props || !stress || !ddsdde || !stran || !dstran || !statev) abort();
   int k0 = 0;
   if (structured) {
-    props[0] = t->id;
+    props[0] = qrh_model_id(t);
     props[1] = (opt & 0x40) ? 0 : c->code;
-    props[2] = (t->uses_vol ? (opt & 3) % 3 : 0) + 10 * axes + 100 * ((opt >> 4) % 3);
+    props[2] = (opt & 3) % 3 + 10 * axes + 100 * ((opt >> 4) % 3);
     k0 = 3;
     if (axes)
       for (int k = 0; k < 6 && k0 < nprops; k++) props[k0++] = fuzz_double(&in, k == 0 || k == 4 ? 1.0 : 0.0);
     for (int j = 0; k0 < nprops; j++, k0++)
-      props[k0] = fuzz_double(&in, j < t->nparam ? t->param[j].example : 1.0);
+      props[k0] = fuzz_double(&in, j < qrh_model_nparam(t) ? qrh_model_param(t, j)->example : 1.0);
   }
   for (int k = k0; k < nprops; k++) props[k] = fuzz_double(&in, 1.0);
   double F[9];

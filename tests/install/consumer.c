@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <qrhyper.h>
+#include <qrhyper/qrhyper.h>
 
 int main(void) {
   if (strcmp(qrh_version(), QRH_VERSION_STRING) != 0) {

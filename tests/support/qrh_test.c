@@ -105,3 +105,7 @@ void qrh_mat3_mul(const double a[9], const double b[9], double c[9]) {
     for (int j = 0; j < 3; j++)
       c[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
 }
+
+void qrh_test_cx_params(const qrh_material *m, const double *p_im, qrh_cx *pc) {
+  for (int k = 0; k < m->nparam; k++) pc[k] = qrhi_cmplx(m->p[k], p_im ? p_im[k] : 0.0);
+}

@@ -12,7 +12,7 @@
 
 #include <cmocka.h>
 
-#include "qrhyper.h"
+#include "qrh_internal.h"
 
 /* Relative + absolute closeness; fails the test with a message when violated. */
 #define qrh_assert_close(a, b, rtol, atol, ...) \
@@ -35,6 +35,10 @@ double qrh_rng_uniform(qrh_rng *r, double lo, double hi);
  * [smin, smax] and a random symmetric stretch U (eigenvalues in range). */
 void qrh_rng_rotation(qrh_rng *r, double Q[9]);
 void qrh_rng_deformation(qrh_rng *r, double smin, double smax, double F[9]);
+
+/* The complex parameter vector of material m with imaginary parts p_im (NULL: 0), for
+ * complex steps in parameter space through qrhi_eval_cx. */
+void qrh_test_cx_params(const qrh_material *m, const double *p_im, qrh_cx *pc);
 
 /* Record a measured worst error in the test log ("MEASURED name value"), grep-able for
  * closing notes. */

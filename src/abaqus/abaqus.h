@@ -1,0 +1,21 @@
+/* abaqus.h - what the Abaqus-style interface adapters share (internal): the PROPS codec
+ * is public (qrhyper.h: qrh_umat_props_*); the report-once table and the Fortran name
+ * helpers are here. The UMAT (umat.c) is one adapter; a second FE interface joins as one
+ * more file using the same pieces. */
+#ifndef QRH_ABAQUS_H
+#define QRH_ABAQUS_H
+
+#include <stddef.h>
+
+#include "qrh_internal.h"
+
+/* Length of a Fortran CHARACTER*80 name without trailing blanks/NULs (at most 80). */
+size_t qrhi_fortran_name_length(const char *name, size_t len);
+/* 1 for the first failure report of the material called name[0..n) in this process (every
+ * later call for the same name returns 0); thread-safe (C11 atomics). */
+int qrhi_report_first(const char *name, size_t n);
+/* 1 when a (Fortran) material name starts with CalculiX's total-Lagrangian prefix
+ * "@ABAQUS_" (case-insensitive). */
+int qrhi_is_calculix_tl_name(const char *name, size_t n);
+
+#endif

@@ -1,0 +1,109 @@
+/* props.c - the PROPS layout of the user-material adapters (qrhyper.h "Abaqus /
+ * CalculiX user material"): decode a validated material from PROPS, encode one back.
+ * Shared by every Abaqus-style interface (UMAT; the same layout for all). */
+#include <math.h>
+#include <string.h>
+
+#include "abaqus.h"
+
+
+int qrh_umat_nprops(const qrh_model_type *type, int with_axes) {
+  if (!type) return -1;
+  return QRH_UMAT_NHEAD + (with_axes ? QRH_UMAT_NAXES : 0) + qrh_model_nparam(type);
+}
+
+/* x is an integer in [lo, hi]: *out = its value. */
+static int as_int(double x, int lo, int hi, int *out) {
+  if (!isfinite(x) || x != floor(x) || x < lo || x > hi) return 0;
+  *out = (int)x;
+  return 1;
+}
+
+int qrh_umat_props_decode(const double *props, int nprops, qrh_material *m, int *mode,
+                          qrh_error *err) {
+  if (!m || !mode) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_umat_props_decode: NULL output");
+  memset(m, 0, sizeof *m);
+  *mode = QRH_UMAT_AUTO;
+  if (nprops < QRH_UMAT_NHEAD || !props)
+    return qrhi_error_set(err, QRH_ERR_PARAM_COUNT,
+                         "NPROPS = %d: need at least %d constants (model id, case code, "
+                         "options; see `qrhyper props`)",
+                         nprops, QRH_UMAT_NHEAD);
+  int id, code, opt;
+  if (!as_int(props[0], 1, 1000000, &id))
+    return qrhi_error_set(err, QRH_ERR_UNKNOWN_MODEL,
+                         "PROPS(1) = %g is not a model id (a positive integer; see "
+                         "`qrhyper models`)",
+                         props[0]);
+  const qrh_model_type *type = qrh_model_by_id(id);
+  if (!type)
+    return qrhi_error_set(err, QRH_ERR_UNKNOWN_MODEL,
+                         "PROPS(1) = %d is not a registered model id (see `qrhyper models`)",
+                         id);
+  const qrh_case *kase = NULL;
+  if (!as_int(props[1], 0, 1000000, &code) || (code != 0 && !(kase = qrh_case_by_code(code))))
+    return qrhi_error_set(err, QRH_ERR_UNKNOWN_CASE,
+                         "PROPS(2) = %g is not a case code (0 default, 101..112 = I.1..I.12, "
+                         "201..224 = II.1..II.24)",
+                         props[1]);
+  if (!as_int(props[2], 0, 299, &opt) || (opt % 10) >= QRH_NVOL || (opt / 10) % 10 > 1)
+    return qrhi_error_set(err, QRH_ERR_ARG,
+                         "PROPS(3) = %g is not an option code V + 10 A + 100 M (V volumetric "
+                         "0..%d, A axes 0/1, M convention 0 auto, 1 NLGEOM, 2 total "
+                         "Lagrangian)",
+                         props[2], QRH_NVOL - 1);
+  const int vol = opt % 10, axes = (opt / 10) % 10;
+  const int need = qrh_umat_nprops(type, axes), np = qrh_model_nparam(type);
+  if (nprops != need)
+    return qrhi_error_set(err, QRH_ERR_PARAM_COUNT,
+                         "NPROPS = %d but model %s (id %d)%s needs %d constants (3 + %s%d "
+                         "parameters)",
+                         nprops, type->name, id, axes ? " with axes" : "", need,
+                         axes ? "6 axes + " : "", np);
+  const int p0 = QRH_UMAT_NHEAD + (axes ? QRH_UMAT_NAXES : 0);
+  qrh_error e;
+  int st = qrh_material_setup(m, type, kase, props + p0, np, &e);
+  if (st != QRH_OK) {
+    /* Name the PROPS index of the offending parameter when the message names one. */
+    int bad = -1;
+    for (int k = 0; k < np && bad < 0; k++)
+      if (qrh_param_check(qrh_model_param(type, k), props[p0 + k], NULL) != QRH_OK) bad = k;
+    if (bad >= 0)
+      return qrhi_error_set(err, st, "PROPS(%d): %s", p0 + bad + 1, e.msg);
+    return qrhi_error_set(err, st, "PROPS(%d..%d): %s", p0 + 1, p0 + np, e.msg);
+  }
+  if (vol != QRH_VOL_QUADRATIC) qrh_material_set_vol(m, vol, NULL);
+  if (axes) {
+    st = qrh_material_set_axes(m, props + 3, props + 6, &e);
+    if (st != QRH_OK) {
+      memset(m, 0, sizeof *m);
+      return qrhi_error_set(err, st, "PROPS(4..9) = (%g, %g, %g), (%g, %g, %g): %s", props[3],
+                           props[4], props[5], props[6], props[7], props[8], e.msg);
+    }
+  }
+  *mode = opt / 100;
+  return QRH_OK;
+}
+
+int qrh_umat_props_encode(const qrh_material *m, int mode, double *props, int max, int *n,
+                          qrh_error *err) {
+  if (n) *n = 0;
+  if (!m || !m->type || !props || !n)
+    return qrhi_error_set(err, QRH_ERR_ARG, "qrh_umat_props_encode: NULL argument");
+  if (mode < QRH_UMAT_AUTO || mode > QRH_UMAT_TL)
+    return qrhi_error_set(err, QRH_ERR_ARG, "convention %d is not 0 auto, 1 NLGEOM, 2 TL", mode);
+  const int need = qrh_umat_nprops(m->type, m->has_axes);
+  if (max < need)
+    return qrhi_error_set(err, QRH_ERR_ARG, "PROPS buffer of %d entries, need %d", max, need);
+  int k = 0;
+  props[k++] = m->type->id;
+  props[k++] = m->kase ? m->kase->code : 0;
+  props[k++] = m->vol + 10 * (m->has_axes ? 1 : 0) + 100 * mode;
+  if (m->has_axes) {
+    for (int i = 0; i < 3; i++) props[k++] = m->axes[3 * i + 0]; /* a = e1 (column 0) */
+    for (int i = 0; i < 3; i++) props[k++] = m->axes[3 * i + 1]; /* b = e2 (column 1) */
+  }
+  for (int j = 0; j < m->nparam; j++) props[k++] = m->p[j];
+  *n = k;
+  return QRH_OK;
+}
