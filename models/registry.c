@@ -14,6 +14,7 @@
   X(ogden_3)                \
   X(gent)                   \
   X(demiray)                \
+  X(arruda_boyce)           \
   X(qr_neo_hookean)         \
   X(qr_mooney_rivlin)       \
   X(qr_separable)           \

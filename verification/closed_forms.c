@@ -120,6 +120,22 @@ static int demiray_inv(const qrh_material *m, double I1, double I2, double *W, d
   return ok;
 }
 
+/* Arruda-Boyce, five-term series: W = mu sum C_i lm^(2-2i) (I1^i - 3^i) (textbook form,
+ * with pow; the model file sums it without cancellation). */
+static int ab_inv(const qrh_material *m, double I1, double I2, double *W, double *W1, double *W2) {
+  static const double C[5] = {0.5, 1.0 / 20, 11.0 / 1050, 19.0 / 7000, 519.0 / 673750};
+  int ok = 1;
+  double mu = par(m, "mu", &ok), lm = par(m, "lambda_m", &ok);
+  (void)I2;
+  *W = *W1 = *W2 = 0;
+  for (int i = 1; i <= 5; i++) {
+    const double c = mu * C[i - 1] / pow(lm, 2 * i - 2);
+    *W += c * (pow(I1, i) - pow(3, i));
+    *W1 += c * i * pow(I1, i - 1);
+  }
+  return ok;
+}
+
 /* sigma from b (3x3) for an invariant model. */
 static int inv_stress(const qrh_material *m, inv_fn fn, const double b[9], double J,
                       double sigma[6], double *W) {
@@ -273,6 +289,8 @@ static const cf_entry table[] = {
      "Gent: (mu/J) dev(bbar) / (1 - (I1b-3)/Jm) + U'"},
     {"demiray", CF_INV, demiray_inv, "Demiray: (mu/J) exp(beta (I1b-3)) dev(bbar) + U'",
      "Demiray: (mu/J) exp(beta (I1b-3)) dev(bbar) + U'"},
+    {"arruda-boyce", CF_INV, ab_inv, "Arruda-Boyce: (2/J) W1(I1b) dev(bbar) + U', W1 = mu sum i C_i I1b^(i-1)/lm^(2i-2)",
+     "Arruda-Boyce: (2/J) W1(I1b) dev(bbar) + U'"},
     {"ogden", CF_OGDEN, NULL,
      "Ogden: sigma_i = (1/J) sum 2mu_p/alpha_p (lb_i^a - 1/3 sum lb^a) + U'",
      "Ogden shear: principal L, 1/L, 1 at cos 2theta = k/sqrt(k^2+4); sigma12 = sum 2mu/a (L^a - L^-a)/(L + 1/L)"},

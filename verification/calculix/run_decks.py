@@ -33,6 +33,7 @@ import sys
 import time
 
 MU, KAPPA = 1.0, 50.0
+AB = dict(mu=1.0, lambda_m=2.5, kappa=50.0)  # arruda-boyce (id 9) vs *HYPERELASTIC, ARRUDA-BOYCE
 TOL_FE = 1e-6
 SEP = dict(mu=1.5, alpha=-18.0, mu_s=1.0, beta=5.0, kappa=1.0e5)
 TOL_SEP_SHEAR = 2e-6
@@ -72,6 +73,13 @@ def material_cards(kind, name):
     if kind == "builtin":
         return (f"*MATERIAL, NAME={name}\n*HYPERELASTIC, NEO HOOKE\n"
                 f"{MU / 2!r}, {2.0 / KAPPA!r}\n")
+    if kind == "ab":  # the registry's arruda-boyce through the UMAT; CalculiX's volumetric
+        # term of ARRUDA-BOYCE is (J^2 - 1)/2 - ln J over D (rubber.f), our "simo" U (V = 2)
+        return (f"*MATERIAL, NAME={name}\n*USER MATERIAL, CONSTANTS=6\n"
+                f"9., 0., 2., {AB['mu']!r}, {AB['lambda_m']!r}, {AB['kappa']!r}\n")
+    if kind == "ab_builtin":  # CalculiX's own: mu, lambda_m, D = 2/kappa
+        return (f"*MATERIAL, NAME={name}\n*HYPERELASTIC, ARRUDA-BOYCE\n"
+                f"{AB['mu']!r}, {AB['lambda_m']!r}, {2.0 / AB['kappa']!r}\n")
     if kind == "sep":
         p = SEP
         return (f"*MATERIAL, NAME={name}\n*USER MATERIAL, CONSTANTS=8\n"
@@ -313,6 +321,16 @@ def main():
                            f"iterations {[r[2] for r in its]} (UMAT = built-in)")
         if deck == "c":
             rc1 = ru
+    # arruda-boyce (the worked example of docs/ADDING_A_MODEL.md) against CalculiX's own
+    A, AN = "@ABAQUS_QRHYPER@AB", "AB"
+    for deck, fn in (("a", deck_a), ("b", deck_b)):
+        ru = run_ccx(args, f"{deck}_ab_umat", fn(material_cards("ab", A), A))
+        rn = run_ccx(args, f"{deck}_ab_builtin", fn(material_cards("ab_builtin", AN), AN))
+        res = compare_runs(f"deck ({deck}) arruda-boyce UMAT vs built-in ARRUDA-BOYCE", ru, rn, TOL_FE)
+        if res:
+            w, its = res
+            summary.append(f"deck ({deck}) arruda-boyce: stresses {w['S']:.2e}, reaction forces "
+                           f"{w['RF']:.2e}; Newton iterations {[r[2] for r in its]} (UMAT = built-in)")
     # deck (c) with two threads vs serial
     rc2 = run_ccx(args, "c_umat_omp2", deck_c(material_cards("umat", U), U), threads=2)
     res = compare_runs("deck (c) UMAT OMP_NUM_THREADS=2 vs 1", rc2, rc1, TOL_FE)
