@@ -157,19 +157,26 @@ QRS_DESC(qrhi_model_qr_separable_log_poly, "qr-separable-log-poly", 37,
          qrslogpoly_params, 7);
 #endif
 
-static int QFN(qrsf_separable)(const qrh_material *m, const QS *p, const QS e[3], const QS g[3],
-                               int tangent, QSEPT *t) {
-  const qrsf_config *cf = (const qrsf_config *)m->type->config;
+/* The terms of one point for a variant given at compile time (nt Ogden terms, or the
+ * log-quadratic form for nt = 0; exponential or polynomial shears; one set or one per
+ * shear): qrsf_separable below instantiates it per registry row, so that every loop has a
+ * constant trip count (the arithmetic is the same in every instance). */
+#if defined(__GNUC__)
+#define QRSF_INLINE static inline __attribute__((always_inline))
+#else
+#define QRSF_INLINE static inline
+#endif
+QRSF_INLINE int QFN(qrsf_terms)(const QS *p, const QS e[3], const QS g[3], int tangent, QSEPT *t,
+                                const int nt, const int sexp, const int per_comp) {
+  const int ns = sexp ? 2 : 3, s0 = nt == 0 ? 1 : 2 * nt;
   QS w = t->W; /* U(J), the core's */
-  const int s0 = qrsf_shear0(cf), ns = qrsf_nshear(cf);
-  const int nt = cf->nterm, sexp = cf->shear != QRSF_SHEAR_POLY;
   /* every exponential at once: e^{alpha_k e_i} (3 nt), then e^{beta_c g_c^2} (3) */
   QS x[12], ex[12], em1[12];
   int nx = 0;
   for (int k = 0; k < nt; k++)
     for (int i = 0; i < 3; i++) x[nx++] = p[QRSF_ALPHA(k)] * e[i];
   if (sexp)
-    for (int c = 0; c < 3; c++) x[nx++] = p[s0 + (cf->per_comp ? c * ns : 0) + 1] * g[c] * g[c];
+    for (int c = 0; c < 3; c++) x[nx++] = p[s0 + (per_comp ? c * ns : 0) + 1] * g[c] * g[c];
   QVEXP(nx, x, ex, em1);
   for (int i = 0; i < 3; i++) {
     QS df = 0, d2f = 0;
@@ -189,7 +196,7 @@ static int QFN(qrsf_separable)(const qrh_material *m, const QS *p, const QS e[3]
     if (tangent) t->d2f[i] = d2f;
   }
   for (int c = 0; c < 3; c++) {
-    const QS *q = p + s0 + (cf->per_comp ? c * ns : 0);
+    const QS *q = p + s0 + (per_comp ? c * ns : 0);
     const QS y = g[c], xx = y * y;
     QS hc, h2;
     if (!sexp) {
@@ -212,4 +219,17 @@ static int QFN(qrsf_separable)(const qrh_material *m, const QS *p, const QS e[3]
   }
   t->W = w;
   return QRH_OK;
+}
+
+static int QFN(qrsf_separable)(const qrh_material *m, const QS *p, const QS e[3], const QS g[3],
+                               int tangent, QSEPT *t) {
+  const qrsf_config *cf = (const qrsf_config *)m->type->config;
+  const int sexp = cf->shear != QRSF_SHEAR_POLY;
+#define QRSF_CASE(nt, se, pc) \
+  if (cf->nterm == (nt) && sexp == (se) && cf->per_comp == (pc)) \
+    return QFN(qrsf_terms)(p, e, g, tangent, t, nt, se, pc);
+  QRSF_CASE(1, 1, 0) QRSF_CASE(2, 1, 0) QRSF_CASE(3, 1, 0) QRSF_CASE(1, 0, 0)
+  QRSF_CASE(0, 1, 0) QRSF_CASE(1, 1, 1) QRSF_CASE(1, 0, 1) QRSF_CASE(0, 0, 0)
+#undef QRSF_CASE
+  return QFN(qrsf_terms)(p, e, g, tangent, t, cf->nterm, sexp, cf->per_comp);
 }

@@ -298,7 +298,7 @@ int cli_fit(int argc, char **argv) {
       printf("  %-12s %3d   %-9.5f  %.5g %s\n", qrh_fit_mode_name(md), res.npts[md], res.r2[md],
              res.rmse[md], qrh_model_param(t, 0)->unit);
   if (have_mod)
-    printf("small-strain moduli (qrh_moduli_get%s): mu_stretch = %.6g, mu_shear(12) = %.6g %s; "
+    printf("small-strain moduli (qrh_material_moduli%s): mu_stretch = %.6g, mu_shear(12) = %.6g %s; "
            "incompressible Young's modulus E0 = 3 mu_stretch = %.6g %s; kappa = %.6g %s%s\n",
            mod.closed_form ? ", closed form" : ", from DDSDDE at F = I", mod.mu_stretch,
            mod.mu_shear[0], qrh_model_param(t, 0)->unit, 3 * mod.mu_stretch, qrh_model_param(t, 0)->unit, mod.kappa,

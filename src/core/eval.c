@@ -78,8 +78,7 @@ typedef int (*qframe_fn)(const qrh_material *m, const double *p, const double r[
  * message of an energy that is undefined at this R. */
 static int model_qframe_by(qframe_fn fn, const qrh_material *m, const double r[6], double *W,
                            double v[7], double tau[6], double ctau[36], qrh_error *err) {
-  double vl[7];
-  if (fn(m, m->p, r, W, v ? v : vl, tau, ctau) == QRH_OK) return QRH_OK;
+  if (fn(m, m->p, r, W, v, tau, ctau) == QRH_OK) return QRH_OK;
   return qrhi_error_set(err, QRH_ERR_DOMAIN, "model %s: energy undefined at J = %.6g",
                         m->type->name, r[0] * r[1] * r[2]);
 }

@@ -134,8 +134,9 @@ int QFN(qrhi_eval_qframe)(const qrh_material *m, const QS *p, const QS r[6], QS 
  * the model's route otherwise. */
 int QFN(qrhi_eval_qframe_generic)(const qrh_material *m, const QS *p, const QS r[6], QS *W,
                                   QS v[7], QS tau[6], QS ctau[36]) {
+  QS vl[7];
   if (m->type->route == QRH_ROUTE_QR_SEPARABLE || m->type->route == QRH_ROUTE_QR_ENERGY)
-    return QFN(qr_energy_qframe)(m, p, r, W, v, tau, ctau);
+    return QFN(qr_energy_qframe)(m, p, r, W, v ? v : vl, tau, ctau);
   return QFN(qrhi_eval_qframe)(m, p, r, W, v, tau, ctau);
 }
 

@@ -55,10 +55,11 @@ static void QFN(classical_jaumann)(QS J, QS dU, QS d2U, const QS tau[6], const Q
                                    QS ctau[36]) {
   static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
   QS t[9];
-  for (int I = 0; I < 6; I++) t[3 * vi[I] + vj[I]] = t[3 * vj[I] + vi[I]] = tau[I];
-  for (int I = 0; I < 6; I++) {
+  QRH_UNROLL(6) for (int I = 0; I < 6; I++) t[3 * vi[I] + vj[I]] = t[3 * vj[I] + vi[I]] = tau[I];
+  /* (unrolled: the index tests fold at compile time) */
+  QRH_UNROLL(6) for (int I = 0; I < 6; I++) {
     const int i = vi[I], j = vj[I];
-    for (int K = 0; K < 6; K++) {
+    QRH_UNROLL(6) for (int K = 0; K < 6; K++) {
       const int k = vi[K], l = vj[K];
       const double ii = I == K ? (I < 3 ? 1.0 : 0.5) : 0.0; /* symmetric identity II */
       const double oo = (I < 3 && K < 3) ? 1.0 : 0.0;       /* 1 (x) 1 */
@@ -78,9 +79,9 @@ static int QFN(response_route)(const qrh_material *m, const QS *p, const QS F[9]
   QFN(qrhi_vol)(m->vol, p[qrhi_kappa_index(m->type)], J, &U, &dU, &d2U);
   QS c[36];
   *W = U;
-  for (int I = 0; I < 6; I++) tau[I] = I < 3 ? J * dU : 0.0;
+  QRH_UNROLL(6) for (int I = 0; I < 6; I++) tau[I] = I < 3 ? J * dU : 0.0;
   if (ctau)
-    for (int k = 0; k < 36; k++) c[k] = 0;
+    QRH_UNROLL(36) for (int k = 0; k < 36; k++) c[k] = 0;
   const int st = QROUTE(m, response)(m, p, F, J, W, tau, ctau ? c : NULL);
   if (st != QRH_OK) return st;
   if (ctau) QFN(classical_jaumann)(J, dU, d2U, tau, c, ctau);

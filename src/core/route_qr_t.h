@@ -220,15 +220,14 @@ static int QFN(qr_direct_qframe)(const qrh_material *m, const QS *p, const QS r[
   const QS ir[3] = {r[1] * r[2] * iJ, r[0] * r[2] * iJ, r[0] * r[1] * iJ};
   QS U, dU, d2U;
   QFN(qrhi_vol)(m->vol, p[qrhi_kappa_index(m->type)], J, &U, &dU, &d2U);
-  QS G[6], Hr[36];
+  QS G[6] = {dU * J * ir[0], dU * J * ir[1], dU * J * ir[2], 0, 0, 0}, Hr[36];
   *W = U;
-  for (int a = 0; a < 6; a++) G[a] = a < 3 ? dU * J * ir[a] : 0.0;
-  if (ctau)
-    for (int a = 0; a < 6; a++)
-      for (int b = 0; b < 6; b++)
-        Hr[6 * a + b] = a < 3 && b < 3 ? d2U * J * J * ir[a] * ir[b] +
-                                             (a != b ? dU * J * ir[a] * ir[b] : 0.0)
-                                       : 0.0;
+  if (ctau) {
+    QRH_UNROLL(36) for (int k = 0; k < 36; k++) Hr[k] = 0;
+    QRH_UNROLL(3) for (int a = 0; a < 3; a++)
+      QRH_UNROLL(3) for (int b = 0; b < 3; b++)
+        Hr[6 * a + b] = d2U * J * J * ir[a] * ir[b] + (a != b ? dU * J * ir[a] * ir[b] : 0.0);
+  }
   const int st = QROUTE(m, qr_direct)(m, p, r, W, G, ctau ? Hr : NULL);
   if (st != QRH_OK) return st;
   QFN(tau_map)(r, G, 1, tau);
