@@ -24,7 +24,7 @@ static void ab_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   const double b = 1.0 / (p[AB_LM] * p[AB_LM]);
   const double mu0 = p[AB_MU] * (1.0 + b * (3.0 / 5.0 + b * (99.0 / 175.0 + b * (513.0 / 875.0 +
                                                                                 b * 42039.0 / 67375.0))));
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = mu0;
+  qrhi_moduli_isotropic(o, mu0);
 }
 const qrh_model_type qrhi_model_arruda_boyce = {
     .name = "arruda-boyce",

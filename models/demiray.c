@@ -13,7 +13,7 @@ static const qrh_param_info demiray_params[DEM_NPARAM] = {
 QRH_DECLARE_INVARIANTS(demiray_psi);
 static void demiray_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = p[DEM_MU];
+  qrhi_moduli_isotropic(o, p[DEM_MU]);
 }
 const qrh_model_type qrhi_model_demiray = {
     .name = "demiray",

@@ -14,7 +14,7 @@ static const qrh_param_info gent_params[GENT_NPARAM] = {
 QRH_DECLARE_INVARIANTS(gent_psi);
 static void gent_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = p[GENT_MU];
+  qrhi_moduli_isotropic(o, p[GENT_MU]);
 }
 const qrh_model_type qrhi_model_gent = {
     .name = "gent",

@@ -13,8 +13,7 @@ static const qrh_param_info mr_params[MR_NPARAM] = {
 QRH_DECLARE_INVARIANTS(mr_psi);
 static void mr_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] =
-      2.0 * (p[MR_C10] + p[MR_C01]);
+  qrhi_moduli_isotropic(o, 2.0 * (p[MR_C10] + p[MR_C01]));
 }
 const qrh_model_type qrhi_model_mooney_rivlin = {
     .name = "mooney-rivlin",

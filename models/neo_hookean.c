@@ -13,7 +13,7 @@ static const qrh_param_info nh_params[NH_NPARAM] = {
 QRH_DECLARE_RESPONSE(nh_response);
 static void nh_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = p[NH_MU];
+  qrhi_moduli_isotropic(o, p[NH_MU]);
 }
 const qrh_model_type qrhi_model_neo_hookean = {
     .name = "neo-hookean",

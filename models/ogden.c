@@ -47,7 +47,7 @@ QRH_DECLARE_PRINCIPAL(og_principal);
 static void og_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   double mu = 0;
   for (int k = 0; k < *(const int *)t->config; k++) mu += p[OG_MU(k)];
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = mu;
+  qrhi_moduli_isotropic(o, mu);
 }
 #define OG_DESC(sym, nm, idn, sum, txt, tab, k)                                            \
   const qrh_model_type sym = {.name = nm, .id = idn, .summary = sum, .formula = txt,       \

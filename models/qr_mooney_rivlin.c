@@ -23,8 +23,7 @@ static const qrh_param_info qrmr_params[QRMR_NPARAM] = {
 QRH_DECLARE_QR_ENERGY(qrmr_energy);
 static void qrmr_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] =
-      2.0 * (p[QRMR_C10] + p[QRMR_C01]);
+  qrhi_moduli_isotropic(o, 2.0 * (p[QRMR_C10] + p[QRMR_C01]));
 }
 const qrh_model_type qrhi_model_qr_mooney_rivlin = {
     .name = "qr-mooney-rivlin",

@@ -15,7 +15,7 @@ static const qrh_param_info qrnh_params[QRNH_NPARAM] = {
 QRH_DECLARE_QR_DIRECT(qrnh_energy_r);
 static void qrnh_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = p[QRNH_MU];
+  qrhi_moduli_isotropic(o, p[QRNH_MU]);
 }
 const qrh_model_type qrhi_model_qr_neo_hookean = {
     .name = "qr-neo-hookean",

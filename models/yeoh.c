@@ -15,7 +15,7 @@ static const qrh_param_info yeoh_params[YEOH_NPARAM] = {
 QRH_DECLARE_INVARIANTS(yeoh_psi);
 static void yeoh_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
-  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = 2.0 * p[YEOH_C10];
+  qrhi_moduli_isotropic(o, 2.0 * p[YEOH_C10]);
 }
 const qrh_model_type qrhi_model_yeoh = {
     .name = "yeoh",

@@ -31,6 +31,16 @@ check-install: all
 	  LD_LIBRARY_PATH=$(STAGE)/lib $(B)/stage/consumer && \
 	  LD_LIBRARY_PATH=$(STAGE)/lib ldd $(B)/stage/consumer | grep -q "$(STAGE)/lib/$(SONAME)" && \
 	  echo "check-install: ok (consumer linked against $(STAGE)/lib/$(SONAME))"
+	@# the README's C example, exactly as printed (the block starting "/* example.c"),
+	@# built with its own compile line against the non-default PREFIX
+	@awk '/^```c$$/ {c = 1; n = 0; next} c && /^```$$/ {if (ex) exit; c = 0; next} \
+	  c { if (n == 0 && $$0 ~ /^\/\* example\.c/) ex = 1; n++; if (ex) print }' README.md \
+	  > $(B)/stage/example.c
+	@test -s $(B)/stage/example.c || { echo "check-install: no example.c block in README.md"; exit 1; }
+	@flags="$$(PKG_CONFIG_PATH=$(STAGE)/lib/pkgconfig pkg-config --cflags --libs qrhyper)" && \
+	  $(CC) -std=c11 -Wall -Wextra -Werror $(SANFLAGS) -o $(B)/stage/example $(B)/stage/example.c $$flags -lm && \
+	  LD_LIBRARY_PATH=$(STAGE)/lib $(B)/stage/example && \
+	  echo "check-install: ok (README example.c compiled with pkg-config --cflags --libs and run)"
 
 check-symbols: $(SHARED)
 	@nm -D --defined-only $(SHARED) | awk '{print $$NF}' | sort > $(B)/exported-symbols.txt

@@ -177,6 +177,11 @@ struct qrh_model_type {
   } fn;
 };
 
+/* Moduli hook helper: an isotropic small-strain limit (all four shear moduli mu). */
+static inline void qrhi_moduli_isotropic(qrh_moduli *o, double mu) {
+  o->mu_stretch = o->mu_shear[0] = o->mu_shear[1] = o->mu_shear[2] = mu;
+}
+
 /* A parameter row at index IDX of the model's enum (FEBio's ADD_PARAMETER): the index,
  * the identifier used by the CLI, PROPS and fits, the unit, the valid interval [LO, HI]
  * with QRH_PARAM_* flags, a realistic example value (soft tissue, kPa) and the meaning. */
