@@ -79,6 +79,19 @@ static void fail(const umat_call *u, const qrh_material *m, int material_ok, con
             (int)nl, u->cmname ? u->cmname : "", u->noel, u->npt, reason, QRH_UMAT_PNEWDT_CUT);
 }
 
+/* The evaluation's outcome into the caller's arrays: stress s (canonical), tangent t, W;
+ * or the failure response (fail) when st is not QRH_OK. */
+static void put_result(const umat_call *u, const qrh_material *m, const int *map, int st,
+                       const qrh_error *e, const double s[6], const double t[36], double w) {
+  if (st != QRH_OK) {
+    fail(u, m, 1, map, e->msg);
+    return;
+  }
+  for (int k = 0; k < u->ntens; k++) u->stress[k] = s[map[k]];
+  put_tangent(u, map, t);
+  *u->sse = w;
+}
+
 static void run(const umat_call *u, int entry_mode) {
   const int *map = layout(u->ndi, u->nshr, u->ntens);
   qrh_material m;
@@ -115,13 +128,8 @@ static void run(const umat_call *u, int entry_mode) {
       c[map[k]] = map[k] < 3 ? 1.0 + 2.0 * Ek : Ek;
     }
     double S[6], dd[36], w; /* the lean entry: S and dS/dE only */
-    if (qrh_eval_pk2(&m, c, &w, S, dd, &e) != QRH_OK) {
-      fail(u, &m, 1, map, e.msg);
-      return;
-    }
-    for (int k = 0; k < n; k++) u->stress[k] = S[map[k]];
-    put_tangent(u, map, dd);
-    *u->sse = w;
+    const int st = qrh_eval_pk2(&m, c, &w, S, dd, &e);
+    put_result(u, &m, map, st, &e, S, dd, w);
     return;
   }
   /* NLGEOM: F from DFGRD1 (column-major: DFGRD1(i,j) = d[i + 3j]). */
@@ -130,13 +138,8 @@ static void run(const umat_call *u, int entry_mode) {
     for (int j = 0; j < 3; j++) F[3 * i + j] = u->dfgrd1[i + 3 * j];
   if (map != MAP3) { /* the lean entry: Cauchy stress and DDSDDE only */
     double sig[6], dd[36], w;
-    if (qrh_eval_cauchy(&m, F, &w, sig, dd, &e) != QRH_OK) {
-      fail(u, &m, 1, map, e.msg);
-      return;
-    }
-    for (int k = 0; k < n; k++) u->stress[k] = sig[map[k]];
-    put_tangent(u, map, dd);
-    *u->sse = w;
+    const int st = qrh_eval_cauchy(&m, F, &w, sig, dd, &e);
+    put_result(u, &m, map, st, &e, sig, dd, w);
     return;
   }
   /* Plane stress: the core's solve (qrh_eval_plane_stress), started from STATEV(1) when
@@ -145,14 +148,9 @@ static void run(const umat_call *u, int entry_mode) {
                    ? u->statev[0]
                    : F[8];
   double sig[6], t[36], w;
-  if (qrh_eval_plane_stress(&m, F, &f33, &w, sig, t, &e) != QRH_OK) {
-    fail(u, &m, 1, map, e.msg);
-    return;
-  }
-  for (int k = 0; k < n; k++) u->stress[k] = sig[map[k]];
-  put_tangent(u, map, t);
-  *u->sse = w;
-  if (u->nstatv >= 1 && u->statev) u->statev[0] = f33;
+  const int st = qrh_eval_plane_stress(&m, F, &f33, &w, sig, t, &e);
+  put_result(u, &m, map, st, &e, sig, t, w);
+  if (st == QRH_OK && u->nstatv >= 1 && u->statev) u->statev[0] = f33;
 }
 
 static void entry(int entry_mode, double *STRESS, double *STATEV, double *DDSDDE, double *SSE,

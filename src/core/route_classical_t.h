@@ -50,6 +50,18 @@ static inline QS QFN(det3)(const QS F[9]) {
          F[2] * (F[3] * F[7] - F[4] * F[6]);
 }
 
+/* J = det F and bbar = J^{-2/3} F F^T (full 3x3); 0 when J <= 0. */
+static inline int QFN(bbar_of)(const QS F[9], QS *J, QS b3[9]) {
+  *J = QFN(det3)(F);
+  if (!(QRE(*J) > 0)) return 0;
+  const QS j23 = QPOW(*J, -2.0 / 3.0);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      b3[3 * i + j] =
+          j23 * (F[3 * i] * F[3 * j] + F[3 * i + 1] * F[3 * j + 1] + F[3 * i + 2] * F[3 * j + 2]);
+  return 1;
+}
+
 /* ctau = c_iso + c_vol + stress terms of the Jaumann rate of the total tau. */
 static void QFN(classical_jaumann)(QS J, QS dU, QS d2U, const QS tau[6], const QS c[36],
                                    QS ctau[36]) {
@@ -91,14 +103,8 @@ static int QFN(response_route)(const qrh_material *m, const QS *p, const QS F[9]
 static int QFN(invariants_route)(const qrh_material *m, const QS *p, const QS F[9], QS *W,
                                  QS tau[6], QS ctau[36]) {
   static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
-  const QS J = QFN(det3)(F);
-  if (!(QRE(J) > 0)) return QRH_ERR_DOMAIN;
-  const QS j23 = QPOW(J, -2.0 / 3.0);
-  QS b3[9]; /* bbar, full 3x3 */
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      b3[3 * i + j] =
-          j23 * (F[3 * i] * F[3 * j] + F[3 * i + 1] * F[3 * j + 1] + F[3 * i + 2] * F[3 * j + 2]);
+  QS J, b3[9]; /* bbar, full 3x3 */
+  if (!QFN(bbar_of)(F, &J, b3)) return QRH_ERR_DOMAIN;
   QS bb3[9]; /* bbar^2 */
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
@@ -205,14 +211,8 @@ static void qrhi_jacobi3(double a[9], double V[9]) {
 static int QFN(principal_route)(const qrh_material *m, const QS *p, const QS F[9], QS *W,
                                 QS tau[6], QS ctau[36]) {
   static const int vi[6] = QRH_VOIGT_ROW_INIT, vj[6] = QRH_VOIGT_COL_INIT;
-  const QS J = QFN(det3)(F);
-  if (!(QRE(J) > 0)) return QRH_ERR_DOMAIN;
-  const QS j23 = QPOW(J, -2.0 / 3.0);
-  QS a[9], V[9];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      a[3 * i + j] =
-          j23 * (F[3 * i] * F[3 * j] + F[3 * i + 1] * F[3 * j + 1] + F[3 * i + 2] * F[3 * j + 2]);
+  QS J, a[9], V[9]; /* a = bbar */
+  if (!QFN(bbar_of)(F, &J, a)) return QRH_ERR_DOMAIN;
 #ifdef QRH_CX
   /* eigenvectors of the real part only; the imaginary part X (O(h)) to first order */
   double Br[9], Vr[9];

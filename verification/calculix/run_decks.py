@@ -310,27 +310,28 @@ def main():
     summary = []
 
     U, N = "@ABAQUS_QRHYPER", "NH"
-    for deck, fn in (("a", deck_a), ("b", deck_b), ("c", deck_c)):
-        ru = run_ccx(args, f"{deck}_umat", fn(material_cards("umat", U), U))
-        rn = run_ccx(args, f"{deck}_builtin", fn(material_cards("builtin", N), N))
-        res = compare_runs(f"deck ({deck}) UMAT vs built-in NEO HOOKE", ru, rn, TOL_FE)
-        if res:
-            w, its = res
-            summary.append(f"deck ({deck}): stresses {w['S']:.2e}, reaction forces {w['RF']:.2e}"
-                           f" (max normalized difference); {len(its)} increments, Newton "
-                           f"iterations {[r[2] for r in its]} (UMAT = built-in)")
-        if deck == "c":
-            rc1 = ru
-    # arruda-boyce (the worked example of docs/ADDING_A_MODEL.md) against CalculiX's own
     A, AN = "@ABAQUS_QRHYPER@AB", "AB"
-    for deck, fn in (("a", deck_a), ("b", deck_b)):
-        ru = run_ccx(args, f"{deck}_ab_umat", fn(material_cards("ab", A), A))
-        rn = run_ccx(args, f"{deck}_ab_builtin", fn(material_cards("ab_builtin", AN), AN))
-        res = compare_runs(f"deck ({deck}) arruda-boyce UMAT vs built-in ARRUDA-BOYCE", ru, rn, TOL_FE)
-        if res:
-            w, its = res
-            summary.append(f"deck ({deck}) arruda-boyce: stresses {w['S']:.2e}, reaction forces "
-                           f"{w['RF']:.2e}; Newton iterations {[r[2] for r in its]} (UMAT = built-in)")
+    decks = {"a": deck_a, "b": deck_b, "c": deck_c}
+    # (label, UMAT card, its name, built-in card, its name, built-in model, decks): the
+    # qr-neo-hookean UMAT against NEO HOOKE, and arruda-boyce (the worked example of
+    # docs/ADDING_A_MODEL.md) against CalculiX's own ARRUDA-BOYCE
+    pairs = (("", "umat", U, "builtin", N, "NEO HOOKE", "abc", ""),
+             (" arruda-boyce", "ab", A, "ab_builtin", AN, "ARRUDA-BOYCE", "ab", "_ab"))
+    runs = {}
+    for label, ku, nu, kb, nb, bname, which, tag in pairs:
+        for deck in which:
+            fn = decks[deck]
+            ru = run_ccx(args, f"{deck}{tag}_umat", fn(material_cards(ku, nu), nu))
+            rn = run_ccx(args, f"{deck}{tag}_builtin", fn(material_cards(kb, nb), nb))
+            runs[deck + tag] = ru
+            res = compare_runs(f"deck ({deck}){label} UMAT vs built-in {bname}", ru, rn, TOL_FE)
+            if res:
+                w, its = res
+                summary.append(f"deck ({deck}){label}: stresses {w['S']:.2e}, reaction forces "
+                               f"{w['RF']:.2e} (max normalized difference); {len(its)} "
+                               f"increments, Newton iterations {[r[2] for r in its]} "
+                               f"(UMAT = built-in)")
+    rc1 = runs.get("c")
     # deck (c) with two threads vs serial
     rc2 = run_ccx(args, "c_umat_omp2", deck_c(material_cards("umat", U), U), threads=2)
     res = compare_runs("deck (c) UMAT OMP_NUM_THREADS=2 vs 1", rc2, rc1, TOL_FE)
