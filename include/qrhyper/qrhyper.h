@@ -343,6 +343,18 @@ int qrh_umat_props_encode(const qrh_material *m, int mode, double *props, int ma
                           qrh_error *err);
 /* NPROPS of a model, with or without axes. */
 int qrh_umat_nprops(const qrh_model_type *type, int with_axes);
+/* One *USER MATERIAL constant as a card field that CalculiX and Abaqus read back exactly:
+ * CalculiX reads only the first 20 characters of each field (Fortran F20.0), so the field
+ * is the shortest decimal form that reads back to x (fewest significant digits; fixed
+ * notation for decimal exponents -5 < E < 16, else scientific, exponent without "+" and
+ * leading zeros), with a decimal point or exponent, at most QRH_UMAT_FIELD_CHARS
+ * characters. Where no 20-character form is exact (values that need 16-17 significant
+ * digits together with an exponent of 2 or 3 digits), the closest one is written and
+ * *relerr (may be NULL) receives |read back - x| / |x|: 0 when exact, at most 5e-14 for
+ * positive and 5e-13 for negative values (13 significant digits of "-d.ddd...e-300").
+ * Errors: NONFINITE (buf then holds "nan"), ARG. */
+#define QRH_UMAT_FIELD_CHARS 20
+int qrh_umat_format_constant(double x, char buf[QRH_UMAT_FIELD_CHARS + 1], double *relerr);
 
 /* The Fortran ABI (every argument by reference; CMNAME is CHARACTER*80 with its hidden
  * length after KINC; DFGRD1(3,3), DDSDDE(NTENS,NTENS) column-major). */

@@ -13,12 +13,6 @@
 
 #include "cli.h"
 
-/* %.17g with a decimal point, so integer-valued constants read as reals everywhere. */
-static void put_value(char *buf, size_t len, double x) {
-  snprintf(buf, len, "%.17g", x);
-  if (!strpbrk(buf, ".eEn")) strncat(buf, ".", len - strlen(buf) - 1);
-}
-
 int cli_props(int argc, char **argv) {
   static const char *const allowed[] = {"--model", "--params", "--case", "--vol", "--axes",
                                         "--convention", "--for", "--name", NULL};
@@ -88,11 +82,21 @@ int cli_props(int argc, char **argv) {
            "(STATEV(1) = F33)\n");
   if (name) printf("*MATERIAL, NAME=%s\n", name);
   printf("*USER MATERIAL, CONSTANTS=%d\n", n);
+  /* every field the shortest exact decimal of at most 20 characters, the width CalculiX
+   * reads (qrh_umat_format_constant); where 20 characters cannot be exact, say so */
+  char field[QRH_UMAT_NHEAD + QRH_UMAT_NAXES + QRH_MAX_PARAMS][QRH_UMAT_FIELD_CHARS + 1];
+  double worst = 0;
   for (int k = 0; k < n; k++) {
-    char v[40];
-    put_value(v, sizeof v, props[k]);
-    printf("%s%s", v, (k % 8 == 7 || k == n - 1) ? "\n" : ", ");
+    double err;
+    if (qrh_umat_format_constant(props[k], field[k], &err))
+      return cli_fail(cmd, "PROPS(%d) = %g is not finite", k + 1, props[k]);
+    if (err > worst) worst = err;
   }
+  if (worst > 0)
+    printf("** note: a constant needs more than the 20 characters CalculiX reads; the closest "
+           "20-character value is written (relative difference %.2g)\n", worst);
+  for (int k = 0; k < n; k++)
+    printf("%s%s", field[k], (k % 8 == 7 || k == n - 1) ? "\n" : ", ");
   if (calculix && n % 8 == 0) {
     printf("** CalculiX: temperature line (the constants fill whole lines); omit for Abaqus\n");
     printf("0.\n");

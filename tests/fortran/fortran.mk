@@ -3,7 +3,7 @@
 # (the Abaqus shim qrhyper_abaqus.f overriding the weak umat_, linked with libqrhyper.so).
 # Run by `make check` (check-fortran).
 DEB_PACKAGES += gfortran
-CHECK_TARGETS += check-fortran
+CHECK_TARGETS += check-fortran check-cards
 # make's built-in default FC is f77: use gfortran unless FC was set explicitly
 QRH_FC := $(if $(filter default,$(origin FC)),gfortran,$(FC))
 QRH_FFLAGS := -O2 -Wall -std=legacy -Itests/fortran -J $(B)/tests/fortran $(SANFLAGS)
@@ -24,3 +24,18 @@ $(B)/tests/fortran/umat_caller_shim: tests/fortran/umat_caller.F90 tests/fortran
 check-fortran: $(B)/tests/fortran/umat_caller $(B)/tests/fortran/umat_caller_shim
 	@echo "== $(B)/tests/fortran/umat_caller"; $(B)/tests/fortran/umat_caller
 	@echo "== $(B)/tests/fortran/umat_caller_shim"; $(B)/tests/fortran/umat_caller_shim
+
+# check-cards (issue 12): every *USER MATERIAL constant of qrh_umat_format_constant and of
+# `qrhyper props` read back the way CalculiX reads it (card_reader.f90: F20.0 on the first
+# 20 characters of each field).
+$(B)/tests/fortran/card_reader: tests/fortran/card_reader.f90
+	@mkdir -p $(dir $@)
+	$(QRH_FC) -O2 -Wall -J $(B)/tests/fortran -o $@ $<
+
+$(B)/tests/fortran/card_check: tests/fortran/card_check.c $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(LDLIBS)
+
+.PHONY: check-cards
+check-cards: $(B)/tests/fortran/card_reader $(B)/tests/fortran/card_check $(CLI)
+	@$(B)/tests/fortran/card_check $(B)/tests/fortran/card_reader $(CLI)
