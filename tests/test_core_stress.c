@@ -640,6 +640,99 @@ static void test_cli_eval(void **state) {
   assert_non_null(strstr(out, "alpha"));
 }
 
+/* Issue 12, item 3: material axes are scaled before they are normalized and
+ * orthogonalized twice. 0.2: a = (1e200, 1e200, 0) overflowed |a| to zero and was accepted,
+ * after which every evaluation failed with "det F = 1.1 must be > 0"; (1e-170, ...) was
+ * "zero"; nearly parallel a, b gave A^T A - I = 1.3e-9. Now: huge and tiny axes give the
+ * same frame as unit ones, nearly parallel axes an orthonormal frame to round-off, and only
+ * really parallel (or zero) axes are rejected. */
+static void test_axes_scaling(void **state) {
+  (void)state;
+  const double ps[5] = {1.5, -7.0, 0.9, 3.0, 40.0};
+  const double F[9] = {1.1, 0.2, 0.05, -0.1, 0.95, 0.03, 0.02, 0.01, 1.02};
+  qrh_material ref, m;
+  assert_int_equal(qrh_material_init(&ref, "qr-separable", "II.9", ps, 5, NULL), QRH_OK);
+  const double a1[3] = {1, 1, 0}, b1[3] = {0, 1, 0};
+  assert_int_equal(qrh_material_set_axes(&ref, a1, b1, NULL), QRH_OK);
+  qrh_point pr, pt;
+  assert_int_equal(qrh_eval(&ref, F, QRH_WANT_DDSDDE, &pr, NULL), QRH_OK);
+  static const double scale[4] = {1e200, 1e-170, 1e300, 4.9e-324 * 1e10};
+  for (int k = 0; k < 4; k++) {
+    m = ref;
+    const double a[3] = {scale[k], scale[k], 0}, b[3] = {0, scale[k], 0};
+    qrh_error e;
+    assert_int_equal(qrh_material_set_axes(&m, a, b, &e), QRH_OK);
+    for (int q = 0; q < 9; q++) qrh_assert_close(m.axes[q], ref.axes[q], 0, 4 * DBL_EPSILON, "axes x %g", scale[k]);
+    assert_int_equal(qrh_eval(&m, F, QRH_WANT_DDSDDE, &pt, &e), QRH_OK);
+    qrh_assert_close_array(pt.cauchy, pr.cauchy, 6, 0, 1e-14, "sigma with scaled axes");
+    /* and through the PROPS codec (what the UMAT decodes) */
+    double props[64];
+    int n, mode;
+    qrh_material back;
+    assert_int_equal(qrh_umat_props_encode(&m, 0, props, 64, &n, &e), QRH_OK);
+    for (int q = 0; q < 3; q++) props[3 + q] = a[q], props[6 + q] = b[q];
+    assert_int_equal(qrh_umat_props_decode(props, n, &back, &mode, &e), QRH_OK);
+    assert_int_equal(qrh_eval(&back, F, 0, &pt, &e), QRH_OK);
+  }
+  /* nearly parallel: b = a + 1e-9 a_perp -> orthonormal to round-off */
+  double worst = 0;
+  for (int k = 0; k < 5; k++) {
+    const double d = pow(10.0, -3.0 - 2.0 * k); /* 1e-3 .. 1e-11 (above 256 eps |b|) */
+    const double a[3] = {1, 2, 3}, b[3] = {1 + d, 2 - d, 3 + 0.5 * d};
+    assert_int_equal(qrh_material_set_axes(&m, a, b, NULL), QRH_OK);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        double s = 0;
+        for (int q = 0; q < 3; q++) s += m.axes[3 * q + i] * m.axes[3 * q + j];
+        worst = fmax(worst, fabs(s - (i == j)));
+      }
+  }
+  if (worst > 4 * DBL_EPSILON) fail_msg("A^T A - I = %.3g for nearly parallel axes", worst);
+  qrh_report("axes_nearly_parallel_orthonormality", worst);
+  /* really degenerate: parallel, zero */
+  const double a[3] = {1, 2, 3}, par[3] = {2, 4, 6}, zero[3] = {0, 0, 0};
+  qrh_error e;
+  assert_int_equal(qrh_material_set_axes(&m, a, par, &e), QRH_ERR_ARG);
+  assert_non_null(strstr(e.msg, "parallel"));
+  const double par2[3] = {1 + 1e-15, 2, 3}; /* parallel within round-off */
+  assert_int_equal(qrh_material_set_axes(&m, a, par2, &e), QRH_ERR_ARG);
+  assert_int_equal(qrh_material_set_axes(&m, zero, a, &e), QRH_ERR_ARG);
+  assert_int_equal(qrh_material_set_axes(&m, a, zero, &e), QRH_ERR_ARG);
+}
+
+/* Issue 12, item 7: F at the edges of the double range gets a message that says what is
+ * wrong. 0.2 said "det F = 1e+200 must be > 0" for F = 1e200 I and 1e-200 I (the
+ * singularity test over/underflowed); now the QR is scaled and J out of range is named. */
+static void test_extreme_scale_messages(void **state) {
+  (void)state;
+  qrh_material m;
+  const double p[2] = {1, 50};
+  assert_int_equal(qrh_material_init(&m, "neo-hookean", NULL, p, 2, NULL), QRH_OK);
+  static const double sc[3] = {1e200, 1e-200, 1e150};
+  for (int method = 0; method < 2; method++) {
+    qrh_material_set_qr_method(&m, method, NULL);
+    for (int k = 0; k < 3; k++) {
+      const double F[9] = {sc[k], 0, 0, 0, sc[k], 0, 0, 0, sc[k]};
+      qrh_point pt;
+      qrh_error e;
+      assert_int_equal(qrh_eval(&m, F, 0, &pt, &e), QRH_ERR_DOMAIN);
+      if (strstr(e.msg, "must be > 0")) fail_msg("misleading message: %s", e.msg);
+      assert_non_null(strstr(e.msg, "range of double precision"));
+    }
+    /* a large but representable state still evaluates: F = 1e50 I, J = 1e150 */
+    const double G[9] = {1e50, 0, 0, 0, 1e50, 0, 0, 0, 1e50};
+    double Q[9], r[6];
+    assert_int_equal(qrh_qr(G, method, Q, r, NULL), QRH_OK);
+    assert_true(fabs(r[0] / 1e50 - 1) < 1e-15);
+    /* and a truly singular huge F is called singular */
+    const double S[9] = {1e200, 1e200, 0, 1e200, 1e200, 0, 0, 0, 1};
+    qrh_error e;
+    qrh_point pt;
+    assert_int_equal(qrh_eval(&m, S, 0, &pt, &e), QRH_ERR_DOMAIN);
+    assert_non_null(strstr(e.msg, "must be > 0"));
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_qr_neo_hookean_equals_classical),
@@ -647,6 +740,8 @@ int main(void) {
       cmocka_unit_test(test_every_model_derivatives),
       cmocka_unit_test(test_eval_C_matches_eval),
       cmocka_unit_test(test_axes_objectivity_lapack),
+      cmocka_unit_test(test_axes_scaling),
+      cmocka_unit_test(test_extreme_scale_messages),
       cmocka_unit_test(test_errors),
       cmocka_unit_test(test_fused_vs_generic),
       cmocka_unit_test(test_eval_cauchy),

@@ -13,6 +13,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "qrh_test.h"
 #include "qrh_internal.h"
 
@@ -388,7 +391,8 @@ static void test_props_errors(void **state) {
   double s0 = c.stress[0];
   call_umat(umat_, &c, "BADNTENS");
   assert_true(*c.pnewdt == QRH_UMAT_PNEWDT_CUT && c.stress[0] == s0);
-  assert_true(c.ddsdde[0] == SENT); /* nothing but PNEWDT (and SSE) may be written */
+  /* DDSDDE: the NTENS x NTENS unit matrix (README), nothing else but PNEWDT and SSE */
+  assert_true(c.ddsdde[0] == 1.0);
   check_guards(&c);
   /* round trip */
   assert_int_equal(qrh_umat_props_decode(c.props, c.nprops, &d, &mode, &e), 0);
@@ -537,12 +541,192 @@ static void test_report_once(void **state) {
   assert_int_equal(other, 0);
 }
 
+/* ---- issue 12 (hardening, round 2): regressions -------------------------------------- */
+
+/* sigma33 of material m at the in-plane F with F33 = x (the test's own evaluation). */
+static double s33_at(const qrh_material *m, const double F[9], double x) {
+  double G[9];
+  memcpy(G, F, sizeof G);
+  G[2] = G[5] = G[6] = G[7] = 0, G[8] = x;
+  qrh_point pt;
+  if (qrh_eval(m, G, 0, &pt, NULL) != QRH_OK) return NAN;
+  return pt.cauchy[2];
+}
+
+/* Item 1: the plane-stress solve finds sigma33 = 0 wherever a root exists. 0.2 returned
+ * PNEWDT = 0.25 for qr-neo-hookean with F11 = F22 <= 0.65 started from F33 = 1 (Newton on
+ * tau33, whose slope turns negative below J = 1/2) and for 41 of 20000 random states of
+ * qr-separable with alpha = -40, beta = 50. Every state here is solved through umat_
+ * (NTENS = 3), from STATEV(1) = 1 or DFGRD1(3,3) = 1 with NSTATV = 0, and the root is
+ * confirmed by the sign change of the test's own sigma33 around the returned F33. */
+static void test_plane_stress_global(void **state) {
+  (void)state;
+  qrh_material nh, sep;
+  const double pn[2] = {1.0, 50.0}, ps[5] = {1.5, -40.0, 1.0, 50.0, 50.0};
+  assert_int_equal(qrh_material_init(&nh, "qr-neo-hookean", NULL, pn, 2, NULL), QRH_OK);
+  assert_int_equal(qrh_material_init(&sep, "qr-separable", NULL, ps, 5, NULL), QRH_OK);
+  qrh_rng r = {1212};
+  int n = 0, nfail = 0;
+  double worst = 0;
+  for (int k = 0; k < 20000 + 40; k++) {
+    const int deterministic = k >= 20000; /* F11 = F22 from 0.3 to 0.65, both models */
+    const qrh_material *m = deterministic ? (k % 2 ? &nh : &sep) : &sep;
+    double F[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    if (deterministic) {
+      F[0] = F[4] = 0.3 + 0.35 * (k - 20000) / 39.0;
+    } else {
+      do { /* an in-plane block with det > 0.05 */
+        F[0] = qrh_rng_uniform(&r, 0.4, 1.8), F[4] = qrh_rng_uniform(&r, 0.4, 1.8);
+        F[1] = qrh_rng_uniform(&r, -0.5, 0.5), F[3] = qrh_rng_uniform(&r, -0.5, 0.5);
+      } while (!(F[0] * F[4] - F[1] * F[3] > 0.05));
+    }
+    call_t c;
+    call_init(&c, 2, 1);
+    c.nstatv = k % 2; /* NSTATV = 1 with STATEV(1) = 1, or NSTATV = 0 (DFGRD1(3,3) = 1) */
+    if (c.nstatv) c.statev[0] = 1.0;
+    encode(&c, m, QRH_UMAT_AUTO);
+    set_F(&c, F);
+    call_umat(umat_, &c, "PLANEG");
+    n++;
+    if (*c.pnewdt != 1.0) {
+      if (nfail++ < 5) fail_msg("plane stress: %s F11 = %g F22 = %g F12 = %g F21 = %g: cut back",
+                                qrh_model_name(m->type), F[0], F[4], F[1], F[3]);
+      continue;
+    }
+    check_guards(&c);
+    /* recover F33 from sigma: the returned state satisfies sigma33 = 0 to round-off; its
+     * F33 is bracketed by the test's own bisection */
+    double lo = 1e-3, hi = 1e3;
+    for (int it = 0; it < 200; it++) {
+      const double mid = sqrt(lo * hi);
+      if (s33_at(m, F, mid) > 0) hi = mid; else lo = mid;
+    }
+    double G[9];
+    memcpy(G, F, sizeof G);
+    G[8] = sqrt(lo * hi);
+    qrh_point pt;
+    assert_int_equal(qrh_eval(m, G, 0, &pt, NULL), QRH_OK);
+    const double sc = qrh_max_abs(pt.cauchy, 6);
+    for (int a = 0; a < 3; a++) {
+      const double d = fabs(c.stress[a] - pt.cauchy[MAP3[a]]) / sc;
+      if (d > 1e-8) fail_msg("plane stress: stress %d differs from the bisection root by %.3g", a, d);
+      worst = fmax(worst, d);
+    }
+  }
+  assert_int_equal(nfail, 0);
+  printf("plane stress: %d states (20000 random qr-separable alpha = -40, beta = 50; 40 at "
+         "F11 = F22 = 0.3 .. 0.65), all solved\n", n);
+  qrh_report("plane_stress_global_vs_bisection_root", worst);
+}
+
+/* Item 5: an unsupported NTENS (NDI 3, NSHR 2, NTENS 5) leaves no garbage in DDSDDE: the
+ * NTENS x NTENS unit matrix, as documented (0.2 left DDSDDE as passed in: NaN here). */
+static void test_unsupported_ntens_unit_tangent(void **state) {
+  (void)state;
+  qrh_material m;
+  material_of(qrh_model_find("qr-neo-hookean"), 0, &m);
+  call_t c;
+  call_init(&c, 3, 2);
+  for (int k = 0; k < 25; k++) c.ddsdde[k] = NAN;
+  encode(&c, &m, 0);
+  call_umat(umat_, &c, "NTENS5");
+  assert_true(*c.pnewdt == QRH_UMAT_PNEWDT_CUT);
+  for (int a = 0; a < 5; a++)
+    for (int b = 0; b < 5; b++) assert_true(c.ddsdde[a + 5 * b] == (a == b ? 1.0 : 0.0));
+  check_guards(&c);
+}
+
+/* Item 6: plane stress with material axes that tilt the third axis out of the global 3
+ * direction is rejected (0.2 dropped sigma23 = 5 % of sigma22 silently); axes in the 1-2
+ * plane work and leave sigma13 = sigma23 = 0. */
+static void test_plane_stress_tilted_axes(void **state) {
+  (void)state;
+  const double p[5] = {1.5, -18.0, 1.0, 5.0, 50.0};
+  const double F[9] = {1.1, 0.1, 0, 0.05, 0.9, 0, 0, 0, 1};
+  for (int tilt = 0; tilt < 2; tilt++) {
+    qrh_material m;
+    assert_int_equal(qrh_material_init(&m, "qr-separable", "II.9", p, 5, NULL), QRH_OK);
+    const double a[3] = {1, tilt ? 0 : 1, tilt ? 1 : 0}, b[3] = {tilt ? 0 : -1, 1, 0};
+    assert_int_equal(qrh_material_set_axes(&m, a, b, NULL), QRH_OK);
+    double f33 = 1, sig[6], t[36];
+    qrh_error e;
+    const int st = qrh_eval_plane_stress(&m, F, &f33, NULL, sig, t, &e);
+    if (tilt) {
+      assert_int_equal(st, QRH_ERR_UNSUPPORTED);
+      assert_non_null(strstr(e.msg, "third axis"));
+      call_t c;
+      call_init(&c, 2, 1);
+      encode(&c, &m, 0);
+      set_F(&c, F);
+      call_umat(umat_, &c, "TILTED");
+      assert_true(*c.pnewdt == QRH_UMAT_PNEWDT_CUT);
+      check_guards(&c);
+    } else {
+      assert_int_equal(st, QRH_OK);
+      assert_true(fabs(sig[2]) <= 1e-12 * qrh_max_abs(sig, 6));
+      assert_true(sig[4] == 0.0 && sig[5] == 0.0);
+    }
+  }
+}
+
+/* Item 9: the report-once table is full after 64 distinct failing materials; the 65th gets
+ * one line saying that from now on nothing is reported, and nothing follows (0.2: the 65th
+ * line claimed "further failures of this material are not reported" and then silence for
+ * every material). In a child process forked before any other test has failed a material
+ * (the table is process-wide): this test runs first. */
+static void test_report_table_full(void **state) {
+  (void)state;
+  char path[] = "/tmp/qrh_umat_fullXXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  fflush(stdout);
+  fflush(stderr);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    dup2(fd, 2);
+    for (int k = 0; k < 70; k++)
+      for (int rep = 0; rep < 2; rep++) {
+        call_t c;
+        call_init(&c, 3, 3);
+        c.props[0] = 999;
+        c.nprops = 5;
+        char name[32];
+        snprintf(name, sizeof name, "FULL%03d", k);
+        call_umat(umat_, &c, name);
+      }
+    fflush(stderr);
+    _exit(0);
+  }
+  int wst;
+  waitpid(pid, &wst, 0);
+  assert_true(WIFEXITED(wst) && WEXITSTATUS(wst) == 0);
+  FILE *f = fdopen(fd, "r");
+  rewind(f);
+  char line[1024];
+  int first = 0, full = 0, nlines = 0;
+  while (fgets(line, sizeof line, f)) {
+    nlines++;
+    if (strstr(line, "further failures of this material are not reported")) first++;
+    if (strstr(line, "table of reported materials is full")) full++;
+  }
+  fclose(f);
+  unlink(path);
+  assert_int_equal(first, 64);
+  assert_int_equal(full, 1);
+  assert_int_equal(nlines, 65);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_report_table_full), /* first: the report table is still empty */
       cmocka_unit_test(test_nlgeom_ntens6_and_4), cmocka_unit_test(test_plane_stress),
       cmocka_unit_test(test_total_lagrangian),    cmocka_unit_test(test_props_errors),
       cmocka_unit_test(test_domain_failures),     cmocka_unit_test(test_threads),
       cmocka_unit_test(test_report_once),
+      cmocka_unit_test(test_plane_stress_global),
+      cmocka_unit_test(test_unsupported_ntens_unit_tangent),
+      cmocka_unit_test(test_plane_stress_tilted_axes),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

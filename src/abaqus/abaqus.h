@@ -11,8 +11,12 @@
 
 /* Length of a Fortran CHARACTER*80 name without trailing blanks/NULs (at most 80). */
 size_t qrhi_fortran_name_length(const char *name, size_t len);
-/* 1 for the first failure report of the material called name[0..n) in this process (every
- * later call for the same name returns 0); thread-safe (C11 atomics). */
+/* Whether to report a failure of the material called name[0..n): QRHI_REPORT_FIRST the
+ * first time for this name, QRHI_REPORT_FULL once when the table of reported names is full
+ * (QRHI_REPORT_SLOTS distinct materials; nothing is reported after that), else
+ * QRHI_REPORT_NONE. Thread-safe (C11 atomics). */
+enum { QRHI_REPORT_NONE = 0, QRHI_REPORT_FIRST = 1, QRHI_REPORT_FULL = 2 };
+#define QRHI_REPORT_SLOTS 64
 int qrhi_report_first(const char *name, size_t n);
 /* 1 when a (Fortran) material name starts with CalculiX's total-Lagrangian prefix
  * "@ABAQUS_" (case-insensitive). */

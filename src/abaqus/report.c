@@ -7,8 +7,7 @@
 
 #include "abaqus.h"
 
-#define REPORT_SLOTS 64
-static _Atomic uint_least64_t reported[REPORT_SLOTS];
+static _Atomic uint_least64_t reported[QRHI_REPORT_SLOTS];
 static atomic_flag report_overflow = ATOMIC_FLAG_INIT;
 
 size_t qrhi_fortran_name_length(const char *name, size_t len) {
@@ -25,17 +24,17 @@ int qrhi_report_first(const char *name, size_t n) {
   uint_least64_t h = 1469598103934665603u;
   for (size_t k = 0; k < n; k++) h = (h ^ (unsigned char)name[k]) * 1099511628211u;
   if (h == 0) h = 1;
-  for (int k = 0; k < REPORT_SLOTS; k++) {
-    _Atomic uint_least64_t *slot = &reported[(h + (uint_least64_t)k) % REPORT_SLOTS];
+  for (int k = 0; k < QRHI_REPORT_SLOTS; k++) {
+    _Atomic uint_least64_t *slot = &reported[(h + (uint_least64_t)k) % QRHI_REPORT_SLOTS];
     uint_least64_t cur = atomic_load(slot);
-    if (cur == h) return 0;
+    if (cur == h) return QRHI_REPORT_NONE;
     if (cur == 0) {
       uint_least64_t zero = 0;
-      if (atomic_compare_exchange_strong(slot, &zero, h)) return 1;
-      if (zero == h) return 0;
+      if (atomic_compare_exchange_strong(slot, &zero, h)) return QRHI_REPORT_FIRST;
+      if (zero == h) return QRHI_REPORT_NONE;
     }
   }
-  return !atomic_flag_test_and_set(&report_overflow);
+  return atomic_flag_test_and_set(&report_overflow) ? QRHI_REPORT_NONE : QRHI_REPORT_FULL;
 }
 
 int qrhi_is_calculix_tl_name(const char *name, size_t n) {

@@ -53,12 +53,14 @@ static void fail(const umat_call *u, const qrh_material *m, int material_ok, con
   if (u->pnewdt && !(*u->pnewdt > 0 && *u->pnewdt <= QRH_UMAT_PNEWDT_CUT))
     *u->pnewdt = QRH_UMAT_PNEWDT_CUT;
   if (u->sse) *u->sse = 0.0;
-  if (map && u->ddsdde) {
+  /* DDSDDE: the material's tangent at F = I, else the unit matrix; for an unsupported
+   * layout too when NTENS is a plausible size (1..6: the caller's array holds NTENS^2) */
+  if (u->ddsdde && (map || (u->ntens >= 1 && u->ntens <= 6))) {
     const int n = u->ntens;
     qrh_point ref;
     static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     int wrote = 0;
-    if (material_ok && qrh_eval(m, I, QRH_WANT_DDSDDE, &ref, NULL) == QRH_OK) {
+    if (map && material_ok && qrh_eval(m, I, QRH_WANT_DDSDDE, &ref, NULL) == QRH_OK) {
       double t[36];
       if (map == MAP3) qrhi_plane_stress_condense(ref.ddsdde, t); else memcpy(t, ref.ddsdde, sizeof t);
       if (qrhi_all_finite(t, 36)) { /* huge moduli can overflow the condensation */
@@ -72,11 +74,16 @@ static void fail(const umat_call *u, const qrh_material *m, int material_ok, con
     }
   }
   size_t nl = qrhi_fortran_name_length(u->cmname, u->name_len);
-  if (qrhi_report_first(u->cmname ? u->cmname : "", nl))
+  const int rep = qrhi_report_first(u->cmname ? u->cmname : "", nl);
+  if (rep != QRHI_REPORT_NONE)
     fprintf(stderr,
             "qrhyper UMAT: material %.*s, element %d, integration point %d: %s; PNEWDT set to "
-            "%g (further failures of this material are not reported)\n",
-            (int)nl, u->cmname ? u->cmname : "", u->noel, u->npt, reason, QRH_UMAT_PNEWDT_CUT);
+            "%g (%s)\n",
+            (int)nl, u->cmname ? u->cmname : "", u->noel, u->npt, reason, QRH_UMAT_PNEWDT_CUT,
+            rep == QRHI_REPORT_FIRST
+                ? "further failures of this material are not reported"
+                : "the table of reported materials is full: no further failure of any "
+                  "material is reported in this run");
 }
 
 /* The evaluation's outcome into the caller's arrays: stress s (canonical), tangent t, W;

@@ -1,5 +1,6 @@
 /* eval.c - the per-point entry points (THEORY.md sections 4-5). The arithmetic lives in
  * eval_t.h, compiled here for double and for double _Complex (complex-step tests). */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 

@@ -183,15 +183,20 @@ static int QFN(eval_frame)(const qrh_material *m, const QS F[9], QS Q[9], QS Qg[
   if (m->qr_method == QRH_QR_LAPACK)
     st = qrhi_qr_lapack(Fm, Q, r);
   else
+    st = qrhi_qr_gs_scaled(Fm, Q, r);
+#else
+  st = QFN(qrhi_qr_gs)(Fm, Q, r);
 #endif
-    st = QFN(qrhi_qr_gs)(Fm, Q, r);
   if (st == QRH_ERR_LAPACK) return qrhi_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
+  {
+    /* J = R11 R22 R33 must be a normal double: F = 1e-200 I has a fine QR but J = 1e-600 */
+    const double J = QRE(r[0] * r[1] * r[2]);
+    if (st == QRH_OK && !(J >= DBL_MIN && J <= DBL_MAX)) st = QRHI_QR_RANGE;
+  }
   if (st != QRH_OK) {
     double Fr[9];
     for (int k = 0; k < 9; k++) Fr[k] = QRE(F[k]);
-    return qrhi_error_set(err, QRH_ERR_DOMAIN,
-                         "det F = %.6g must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
-                         qrhi_det3(Fr), QRH_SINGULAR_TOL);
+    return qrhi_qr_error(Fr, st, err);
   }
   if (m->has_axes)
     QFN(qrhi_mat3_mul)(A, Q, Qg);

@@ -1,6 +1,8 @@
 /* kinematics.c - F = QR (closed form and LAPACK reference), Cholesky of C, distortion.
  * THEORY.md sections 1 and 2. */
+#include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "qrh_internal.h"
@@ -45,11 +47,15 @@ int qrhi_qr_lapack(const double F[9], double Q[9], double r[6]) {
     }
   }
   if (qrhi_det3(Qm) < 0) return QRH_ERR_DOMAIN; /* det F < 0 */
-  double h2 = 1.0;
-  for (int j = 0; j < 3; j++)
-    h2 *= F[j] * F[j] + F[3 + j] * F[3 + j] + F[6 + j] * F[6 + j];
-  double jr = R3[0] * R3[4] * R3[8];
-  if (jr * jr <= QRH_SINGULAR_TOL * QRH_SINGULAR_TOL * h2) return QRH_ERR_DOMAIN;
+  /* Hadamard's test as a product of ratios R_jj / |f_j| (each at most 1), with the column
+   * norms scaled by their largest entry: neither overflows nor underflows */
+  double ratio = 1.0;
+  for (int j = 0; j < 3; j++) {
+    const double mj = fmax(fabs(F[j]), fmax(fabs(F[3 + j]), fabs(F[6 + j])));
+    const double x = F[j] / mj, y = F[3 + j] / mj, z = F[6 + j] / mj;
+    ratio *= (R3[4 * j] / mj) / sqrt(x * x + y * y + z * z);
+  }
+  if (!(ratio > QRH_SINGULAR_TOL)) return QRH_ERR_DOMAIN;
   if (Q) memcpy(Q, Qm, sizeof Qm);
   r[0] = R3[0];
   r[1] = R3[4];
@@ -58,6 +64,59 @@ int qrhi_qr_lapack(const double F[9], double Q[9], double r[6]) {
   r[4] = R3[2];
   r[5] = R3[5];
   return QRH_OK;
+}
+
+/* Column scales 2^-e_j that bring each column's largest entry into [0.5, 1); 0 when a
+ * column is zero. */
+static int column_scales(const double F[9], int e[3]) {
+  for (int j = 0; j < 3; j++) {
+    const double m = fmax(fabs(F[j]), fmax(fabs(F[3 + j]), fabs(F[6 + j])));
+    if (!(m > 0)) return 0;
+    frexp(m, &e[j]);
+  }
+  return 1;
+}
+
+int qrhi_qr_gs_scaled(const double F[9], double Q[9], double r[6]) {
+  int st = qrhi_qr_gs(F, Q, r);
+  if (st != QRHI_QR_RANGE) return st;
+  int e[3];
+  if (!column_scales(F, e)) return QRH_ERR_DOMAIN; /* a zero column: det F = 0 */
+  double Fs[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) Fs[3 * i + j] = ldexp(F[3 * i + j], -e[j]);
+  st = qrhi_qr_gs(Fs, Q, r);
+  if (st != QRH_OK) return st == QRHI_QR_RANGE ? QRH_ERR_DOMAIN : st;
+  /* F = Q R^ S  (S = diag 2^e_j): R_ij = R^_ij 2^e_j */
+  static const int col[6] = {0, 1, 2, 1, 2, 2};
+  for (int k = 0; k < 6; k++) r[k] = ldexp(r[k], e[col[k]]);
+  for (int k = 0; k < 3; k++)
+    if (!(r[k] >= DBL_MIN && r[k] <= DBL_MAX)) return QRHI_QR_RANGE;
+  for (int k = 3; k < 6; k++)
+    if (!isfinite(r[k])) return QRHI_QR_RANGE;
+  return QRH_OK;
+}
+
+char *qrhi_det3_text(const double F[9], char *buf, size_t len) {
+  int e[3];
+  if (!column_scales(F, e)) {
+    snprintf(buf, len, "0");
+    return buf;
+  }
+  double Fs[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) Fs[3 * i + j] = ldexp(F[3 * i + j], -e[j]);
+  const double d = qrhi_det3(Fs);
+  const int E = e[0] + e[1] + e[2];
+  const double v = ldexp(d, E);
+  if (d == 0 || (isfinite(v) && fabs(v) >= DBL_MIN)) {
+    snprintf(buf, len, "%.6g", v);
+  } else { /* d 2^E = m 10^k */
+    const double l = log10(fabs(d)) + E * log10(2.0);
+    const double k = floor(l);
+    snprintf(buf, len, "%s%.5fe%+.0f", d < 0 ? "-" : "", pow(10.0, l - k), k);
+  }
+  return buf;
 }
 
 double qrhi_det3(const double a[9]) {
@@ -71,6 +130,18 @@ int qrhi_all_finite(const double *x, int n) {
   return 1;
 }
 
+int qrhi_qr_error(const double F[9], int st, qrh_error *err) {
+  char d[48];
+  if (st == QRHI_QR_RANGE)
+    return qrhi_error_set(err, QRH_ERR_DOMAIN,
+                          "det F = %s: F is outside the range of double precision (R or J = det F "
+                          "over- or underflows)",
+                          qrhi_det3_text(F, d, sizeof d));
+  return qrhi_error_set(err, QRH_ERR_DOMAIN,
+                        "det F = %s must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
+                        qrhi_det3_text(F, d, sizeof d), QRH_SINGULAR_TOL);
+}
+
 int qrh_qr(const double F[9], int method, double Q[9], double r[6], qrh_error *err) {
   if (!F || !r) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_qr: NULL argument");
   if (!qrhi_all_finite(F, 9))
@@ -80,14 +151,12 @@ int qrh_qr(const double F[9], int method, double Q[9], double r[6], qrh_error *e
   if (method == QRH_QR_LAPACK)
     st = qrhi_qr_lapack(F, Qt, rt);
   else if (method == QRH_QR_GRAM_SCHMIDT)
-    st = qrhi_qr_gs(F, Qt, rt);
+    st = qrhi_qr_gs_scaled(F, Qt, rt);
   else
     return qrhi_error_set(err, QRH_ERR_ARG, "unknown QR method %d (0 = Gram-Schmidt, 1 = LAPACK)",
                          method);
   if (st == QRH_ERR_LAPACK) return qrhi_error_set(err, st, "LAPACK dgeqrf/dorgqr failed");
-  if (st != QRH_OK)
-    return qrhi_error_set(err, QRH_ERR_DOMAIN, "det F = %.6g must be > 0 (numerically singular below %.2g |f1||f2||f3|)",
-                         qrhi_det3(F), QRH_SINGULAR_TOL);
+  if (st != QRH_OK) return qrhi_qr_error(F, st, err);
   if (Q) memcpy(Q, Qt, sizeof Qt);
   memcpy(r, rt, sizeof rt);
   return QRH_OK;

@@ -6,7 +6,10 @@
  * Projections are formed with f1 itself and 1/|f1|^2 (v2 = f2 - (f1.f2/|f1|^2) f1), so
  * that sqrt and division run in parallel rather than in sequence (latency, issue 7).
  * Returns QRH_ERR_DOMAIN for det F <= 0, including numerically singular F: det F below
- * QRH_SINGULAR_TOL times Hadamard's bound |f1||f2||f3| carries no correct digit. */
+ * QRH_SINGULAR_TOL times Hadamard's bound |f1||f2||f3| carries no correct digit; and
+ * QRHI_QR_RANGE, before any other test, when a squared column norm lies outside
+ * [2^-300, 2^300] (the squares and the singularity test could over- or underflow): the
+ * caller then scales the columns (qrhi_qr_gs_scaled). */
 int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   const QS f1[3] = {F[0], F[3], F[6]};
   const QS f2[3] = {F[1], F[4], F[7]};
@@ -14,7 +17,11 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   /* Written so that square roots and divisions overlap: with a = |f1|^2, the projections
    * use 1/a (no wait for sqrt a) and 1/|f1| = |f1| / a (no second division). */
   const QS a1 = f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2];
-  if (!(QRE(a1) > 0)) return QRH_ERR_DOMAIN;
+  const QS c2 = f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2];
+  const QS c3 = f3[0] * f3[0] + f3[1] * f3[1] + f3[2] * f3[2];
+  if (!(QRE(a1) >= 0x1p-300 && QRE(a1) <= 0x1p300 && QRE(c2) >= 0x1p-300 &&
+        QRE(c2) <= 0x1p300 && QRE(c3) >= 0x1p-300 && QRE(c3) <= 0x1p300))
+    return QRHI_QR_RANGE;
   const QS n1 = QSQRT(a1), s1 = 1.0 / a1, i1 = n1 * s1;
   const QS b12 = f1[0] * f2[0] + f1[1] * f2[1] + f1[2] * f2[2];
   const QS b13 = f1[0] * f3[0] + f1[1] * f3[1] + f1[2] * f3[2];
@@ -37,9 +44,7 @@ int QFN(qrhi_qr_gs)(const QS F[9], QS Q[9], QS r[6]) {
   if (!(QRE(r33) > 0)) return QRH_ERR_DOMAIN;
   {
     const double j = QRE(n1 * n2 * r33);
-    const double h2 = QRE(a1) *
-                      QRE(f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2]) *
-                      QRE(f3[0] * f3[0] + f3[1] * f3[1] + f3[2] * f3[2]);
+    const double h2 = QRE(a1) * QRE(c2) * QRE(c3);
     if (j * j <= QRH_SINGULAR_TOL * QRH_SINGULAR_TOL * h2) return QRH_ERR_DOMAIN;
   }
   if (Q) {

@@ -1,5 +1,6 @@
 /* material.c - material setup: parameters validated once against the model's rows and the
  * core's kappa row, the case, the options (never per point). */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -83,23 +84,45 @@ int qrh_material_set_qr_method(qrh_material *m, int method, qrh_error *err) {
   return QRH_OK;
 }
 
+/* e1 = a/|a|, e2 = the part of b perpendicular to e1, normalized (Gram-Schmidt twice, so
+ * that A^T A = I to round-off even for nearly parallel a, b), e3 = e1 x e2. a and b are
+ * scaled by their largest entry first, so that their norms neither overflow (1e200) nor
+ * underflow (1e-170). Degenerate only when b's perpendicular part is below 256 eps |b|: its
+ * direction would then be round-off. */
+static double dot3(const double x[3], const double y[3]) {
+  return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+}
+
+static double max_abs3(const double x[3]) {
+  return fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2])));
+}
+
 int qrh_material_set_axes(qrh_material *m, const double a[3], const double b[3],
                           qrh_error *err) {
   if (!m || !a || !b) return qrhi_error_set(err, QRH_ERR_ARG, "NULL argument");
   if (!qrhi_all_finite(a, 3) || !qrhi_all_finite(b, 3))
     return qrhi_error_set(err, QRH_ERR_NONFINITE, "material axis with a NaN or Inf entry");
-  double na = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  if (!(na > 0)) return qrhi_error_set(err, QRH_ERR_ARG, "material axis a is zero");
-  double e1[3] = {a[0] / na, a[1] / na, a[2] / na};
-  double d = e1[0] * b[0] + e1[1] * b[1] + e1[2] * b[2];
-  double e2[3] = {b[0] - d * e1[0], b[1] - d * e1[1], b[2] - d * e1[2]};
-  double nb = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
-  double n2 = sqrt(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]);
-  if (!(n2 > 1e-8 * nb))
-    return qrhi_error_set(err, QRH_ERR_ARG, "material axes a and b are parallel or b is zero");
+  const double sa = max_abs3(a), sb = max_abs3(b);
+  if (!(sa > 0)) return qrhi_error_set(err, QRH_ERR_ARG, "material axis a is zero");
+  if (!(sb > 0)) return qrhi_error_set(err, QRH_ERR_ARG, "material axis b is zero");
+  double e1[3] = {a[0] / sa, a[1] / sa, a[2] / sa}, e2[3] = {b[0] / sb, b[1] / sb, b[2] / sb};
+  const double na = sqrt(dot3(e1, e1)), nb = sqrt(dot3(e2, e2));
+  for (int k = 0; k < 3; k++) e1[k] /= na;
+  for (int pass = 0; pass < 2; pass++) {
+    const double d = dot3(e1, e2);
+    for (int k = 0; k < 3; k++) e2[k] -= d * e1[k];
+  }
+  const double n2 = sqrt(dot3(e2, e2));
+  if (!(n2 > 256 * DBL_EPSILON * nb))
+    return qrhi_error_set(err, QRH_ERR_ARG,
+                          "material axes a and b are parallel (the part of b perpendicular to a "
+                          "is %.2g |b|, below round-off)",
+                          n2 / nb);
   for (int k = 0; k < 3; k++) e2[k] /= n2;
   double e3[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                   e1[0] * e2[1] - e1[1] * e2[0]};
+  const double n3 = sqrt(dot3(e3, e3));
+  for (int k = 0; k < 3; k++) e3[k] /= n3;
   for (int i = 0; i < 3; i++) {
     m->axes[3 * i + 0] = e1[i];
     m->axes[3 * i + 1] = e2[i];

@@ -87,13 +87,28 @@ int qrh_material_identity_eigenvalues(const qrh_material *m, double eig[6], qrh_
   double D[36], A[36];
   int st = qrhi_identity_tangent(m, D, err);
   if (st != QRH_OK) return st;
+  /* the symmetric part, scaled by a power of 2 near its largest entry (exact): dsyev works
+   * on O(1) entries even for moduli near the double range (kappa = 1e308) */
+  double amax = 0;
   for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) A[6 * i + j] = 0.5 * (D[6 * i + j] + D[6 * j + i]);
+    for (int j = 0; j < 6; j++) {
+      A[6 * i + j] = 0.5 * D[6 * i + j] + 0.5 * D[6 * j + i];
+      amax = fmax(amax, fabs(A[6 * i + j]));
+    }
+  if (!isfinite(amax))
+    return qrhi_error_set(err, QRH_ERR_DOMAIN,
+                          "model %s: the tangent at F = I is not finite (moduli beyond the "
+                          "double range)",
+                          m->type->name);
+  int e = 0;
+  if (amax > 0) frexp(amax, &e);
+  for (int k = 0; k < 36; k++) A[k] = ldexp(A[k], -e);
   const int n = 6, lwork = 64;
   int info = 0;
   double work[64];
   dsyev_("N", "U", &n, A, &n, eig, work, &lwork, &info, 1, 1);
   if (info != 0)
     return qrhi_error_set(err, QRH_ERR_LAPACK, "LAPACK dsyev failed (info %d)", info);
+  for (int k = 0; k < 6; k++) eig[k] = ldexp(eig[k], e);
   return QRH_OK;
 }

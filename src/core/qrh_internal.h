@@ -35,7 +35,19 @@ extern const qrh_param_info qrhi_kappa_row;
 static inline int qrhi_kappa_index(const qrh_model_type *t) { return t->nparam; }
 
 /* ---- kinematics (src/core/kinematics.c) ---- */
+/* Internal status of the QR kernels: F's columns are outside the range the unscaled
+ * kernel handles (qrhi_qr_gs), or R is not representable (qrhi_qr_gs_scaled). */
+#define QRHI_QR_RANGE 100
 int qrhi_qr_gs(const double F[9], double Q[9], double r[6]);
+/* qrhi_qr_gs for every finite F: when its columns are outside the kernel's range they are
+ * scaled by powers of 2 (exact) and R unscaled; QRHI_QR_RANGE only when R itself over- or
+ * underflows. */
+int qrhi_qr_gs_scaled(const double F[9], double Q[9], double r[6]);
+/* det F as text ("1.23457e+600" beyond the double range), computed from the column-scaled
+ * matrix so that it neither overflows nor underflows; returns buf. */
+char *qrhi_det3_text(const double F[9], char *buf, size_t len);
+/* The DOMAIN message of a failed QR (st = DOMAIN or QRHI_QR_RANGE) of F; returns DOMAIN. */
+int qrhi_qr_error(const double F[9], int st, qrh_error *err);
 int qrhi_qr_lapack(const double F[9], double Q[9], double r[6]);
 double qrhi_det3(const double a[9]);
 int qrhi_all_finite(const double *x, int n);
