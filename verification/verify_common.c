@@ -44,7 +44,10 @@ FILE *vf_open(const char *cmd, const vf_out *o, const char *ext, char *path, int
     cli_fail(cmd, "--out %s: cannot create folder: %s", o->dir, strerror(errno));
     return NULL;
   }
-  snprintf(path, (size_t)pathlen, "%s/%s.%s", o->dir, o->name, ext);
+  if (snprintf(path, (size_t)pathlen, "%s/%s.%s", o->dir, o->name, ext) >= pathlen) {
+    cli_fail(cmd, "--out/--name: the output path has more than %d characters", pathlen - 1);
+    return NULL;
+  }
   FILE *f = fopen(path, "w");
   if (!f) cli_fail(cmd, "cannot write %s: %s", path, strerror(errno));
   return f;

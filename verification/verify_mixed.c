@@ -53,11 +53,8 @@ typedef struct test {
 
 /* ---- parsing ---- */
 static int parse_num(const char *file, int line, const char *tok, double *x) {
-  char *end;
-  errno = 0;
-  *x = strtod(tok, &end);
-  if (end == tok || *end || errno == ERANGE || !isfinite(*x))
-    return cli_fail(CMD, "%s:%d: '%s' is not a finite number", file, line, tok);
+  const char *why;
+  if (cli_strtod(tok, x, &why)) return cli_fail(CMD, "%s:%d: '%s' %s", file, line, tok, why);
   return 0;
 }
 
@@ -115,11 +112,22 @@ static int parse_file(const char *file, test *T) {
   int line = 0;
   while (fgets(buf, sizeof buf, f)) {
     line++;
+    if (!strchr(buf, '\n') && !feof(f)) { /* a longer line would be split into statements */
+      fclose(f);
+      return cli_fail(CMD, "%s:%d: line longer than %d characters", file, line,
+                      (int)sizeof buf - 2);
+    }
     char *h = strchr(buf, '#');
     if (h) *h = '\0';
     char *tok[80];
     int nt = 0;
-    for (char *p = strtok(buf, " \t\r\n,"); p && nt < 80; p = strtok(NULL, " \t\r\n,")) tok[nt++] = p;
+    for (char *p = strtok(buf, " \t\r\n,"); p; p = strtok(NULL, " \t\r\n,")) {
+      if (nt == 80) {
+        fclose(f);
+        return cli_fail(CMD, "%s:%d: more than 80 words on one line", file, line);
+      }
+      tok[nt++] = p;
+    }
     if (nt == 0) continue;
     const char *kw = tok[0];
     char kind;
@@ -160,11 +168,18 @@ static int parse_file(const char *file, test *T) {
       } else if (!strcmp(kw, "params")) {
         T->have_params = 1;
         T->np = 0;
-        for (int k = 1; k < nt && T->np < QRH_MAX_PARAMS; k++)
+        if (nt - 1 > QRH_MAX_PARAMS) {
+          st = cli_fail(CMD, "%s:%d: more than %d parameters", file, line, QRH_MAX_PARAMS);
+          break;
+        }
+        for (int k = 1; k < nt; k++)
           if ((st = parse_num(file, line, tok[k], &T->p[T->np++]))) break;
       } else if (!strcmp(kw, "param")) {
         NEED(3);
-        if (T->nnamed >= QRH_MAX_PARAMS) break;
+        if (T->nnamed >= QRH_MAX_PARAMS) {
+          st = cli_fail(CMD, "%s:%d: more than %d param lines", file, line, QRH_MAX_PARAMS);
+          break;
+        }
         snprintf(T->pname[T->nnamed], 32, "%s", tok[1]);
         st = parse_num(file, line, tok[2], &T->pval[T->nnamed++]);
       } else if (!strcmp(kw, "convention")) {
@@ -186,6 +201,12 @@ static int parse_file(const char *file, test *T) {
         NEED(2);
         double x;
         if ((st = parse_num(file, line, tok[1], &x))) break;
+        /* rtol and tolerance are relative: (0, 1); atol an absolute floor: >= 0 */
+        if (kw[0] == 'a' ? !(x >= 0) : !(x > 0 && x < 1)) {
+          st = cli_fail(CMD, "%s:%d: %s = %g must be %s", file, line, kw, x,
+                        kw[0] == 'a' ? ">= 0" : "in (0, 1)");
+          break;
+        }
         if (kw[0] == 'r') T->rtol = x;
         else if (kw[0] == 'a') T->atol = x;
         else T->tol_ref = x;
@@ -203,12 +224,21 @@ static int parse_file(const char *file, test *T) {
         else if (nt == 3 && !strcmp(tok[1], "incompressible-uniaxial")) {
           T->ref_incomp = 1;
           st = parse_num(file, line, tok[2], &T->tol_incomp);
+          if (!st && !(T->tol_incomp > 0 && T->tol_incomp < 1))
+            st = cli_fail(CMD, "%s:%d: the reference tolerance %g must be in (0, 1)", file, line,
+                          T->tol_incomp);
         } else
           st = cli_fail(CMD, "%s:%d: reference triaxial | reference incompressible-uniaxial TOL", file, line);
       } else if (!strcmp(kw, "converge")) {
         NEED(3);
         double x;
         if ((st = parse_num(file, line, tok[1], &x)) || (st = parse_num(file, line, tok[2], &T->conv_quad))) break;
+        if (!(x >= 1 && x <= QRH_MIXED_MAXIT && x == floor(x)) || !(T->conv_quad > 0)) {
+          st = cli_fail(CMD, "%s:%d: converge MAXIT QUAD: MAXIT = %g must be an integer in "
+                             "[1, %d] and QUAD = %g > 0", file, line, x, QRH_MIXED_MAXIT,
+                        T->conv_quad);
+          break;
+        }
         T->conv_maxit = (int)x;
       } else if (!strcmp(kw, "expect")) {
         NEED(5);
@@ -228,10 +258,17 @@ static int parse_file(const char *file, test *T) {
         if ((st = parse_num(file, line, tok[1], &e->t)) || (st = parse_num(file, line, tok[3], &e->value)) ||
             (st = parse_num(file, line, tok[4], &e->rtol)))
           break;
+        if (!(e->rtol > 0)) {
+          st = cli_fail(CMD, "%s:%d: expect tolerance %g must be > 0", file, line, e->rtol);
+          break;
+        }
         T->nex++;
       } else if (!strcmp(kw, "data")) {
         NEED(2);
-        if (T->ndata >= MAXDATA) break;
+        if (T->ndata >= MAXDATA) {
+          st = cli_fail(CMD, "%s:%d: more than %d data lines", file, line, MAXDATA);
+          break;
+        }
         /* relative to the test file's folder */
         const char *sl = strrchr(file, '/');
         if (tok[1][0] == '/' || !sl)

@@ -36,6 +36,9 @@ int cli_opt_all(int argc, char **argv, const char *name, const char **out, int m
 /* Comma-separated list of finite doubles; n = count. Returns 0 or 2 (message printed). */
 int cli_parse_doubles(const char *cmd, const char *what, const char *s, double *out, int max,
                       int *n);
+/* strtod of the whole string s into a finite double (subnormals accepted); 0, or 2 with
+ * *why = the reason (not a number, outside the double range, underflows to 0). */
+int cli_strtod(const char *s, double *out, const char **why);
 /* One finite double. */
 int cli_parse_double(const char *cmd, const char *what, const char *s, double *out);
 
@@ -44,6 +47,14 @@ int cli_parse_double(const char *cmd, const char *what, const char *s, double *o
 int cli_material(const char *cmd, int argc, char **argv, qrh_material *m);
 /* The option names cli_material reads (to splice into an allowed list). */
 #define CLI_MATERIAL_OPTIONS "--model", "--params", "--case", "--vol", "--qr"
+
+/* A material name for the *MATERIAL card (--name): 1..80 printable characters without
+ * blanks or commas (CalculiX and Abaqus take 80; a comma or a line break would change the
+ * card); for CalculiX (calculix != 0) it must start with @ABAQUS_ or @ABAQUSNL_, the
+ * prefixes under which CalculiX calls a user material. Returns 0 or 2 (message printed). */
+int cli_check_material_name(const char *cmd, const char *name, int calculix);
+/* --for calculix|abaqus (NULL: calculix): *calculix = 1 or 0. Returns 0 or 2. */
+int cli_target(const char *cmd, const char *fs, int *calculix);
 
 /* Print a JSON array of n doubles with full precision (%.17g). */
 void cli_json_array(FILE *f, const double *x, int n);

@@ -4,17 +4,57 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 
+/* One error line; a message longer than CLI_MSG_MAX characters (an argument of 100 kB
+ * echoed back, say) keeps its head and tail around a note of what was cut. */
+#define CLI_MSG_MAX 400
 int cli_fail(const char *cmd, const char *fmt, ...) {
+  char buf[CLI_MSG_MAX + 1];
   va_list ap;
-  fprintf(stderr, "qrhyper %s: ", cmd);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  int n = vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  fputc('\n', stderr);
+  if (n > CLI_MSG_MAX) {
+    char *all = malloc((size_t)n + 1);
+    if (all) {
+      va_start(ap, fmt);
+      vsnprintf(all, (size_t)n + 1, fmt, ap);
+      va_end(ap);
+      fprintf(stderr, "qrhyper %s: %.*s ... [%d characters cut] ... %s\n", cmd, 250, all,
+              n - 250 - 100, all + n - 100);
+      free(all);
+      return 2;
+    }
+  }
+  fprintf(stderr, "qrhyper %s: %s%s\n", cmd, buf, n > CLI_MSG_MAX ? " ..." : "");
   return 2;
+}
+
+int cli_strtod(const char *s, double *out, const char **why) {
+  char *end;
+  errno = 0;
+  const double x = strtod(s, &end);
+  while (*end == ' ') end++;
+  if (end == s || *end != '\0') {
+    *why = "is not a number";
+    return 2;
+  }
+  if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1)) {
+    *why = "is not a finite double (outside the double range)";
+    return 2;
+  }
+  if (errno == ERANGE && x == 0) { /* a nonzero literal that underflows to 0 */
+    for (const char *p = s; p < end && *p != 'e' && *p != 'E'; p++)
+      if (*p >= '1' && *p <= '9') {
+        *why = "underflows to 0 in double precision (below 5e-324)";
+        return 2;
+      }
+  }
+  *out = x; /* subnormal values are accepted (strtod flags them with ERANGE too) */
+  return 0;
 }
 
 static int in_list(const char *s, const char *const *list) {
@@ -64,13 +104,8 @@ int cli_opt_all(int argc, char **argv, const char *name, const char **out, int m
 }
 
 int cli_parse_double(const char *cmd, const char *what, const char *s, double *out) {
-  char *end;
-  errno = 0;
-  double x = strtod(s, &end);
-  while (*end == ' ') end++;
-  if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x))
-    return cli_fail(cmd, "%s: '%s' is not a finite number", what, s);
-  *out = x;
+  const char *why;
+  if (cli_strtod(s, out, &why)) return cli_fail(cmd, "%s: '%s' %s", what, s, why);
   return 0;
 }
 
@@ -130,6 +165,38 @@ int cli_material(const char *cmd, int argc, char **argv, qrh_material *m) {
     else return cli_fail(cmd, "--qr: '%s' is not gs or lapack", qs);
   }
   return 0;
+}
+
+int cli_check_material_name(const char *cmd, const char *name, int calculix) {
+  if (!name) return 0;
+  const size_t n = strlen(name);
+  if (n == 0) return cli_fail(cmd, "--name: the material name is empty");
+  if (n > 80)
+    return cli_fail(cmd, "--name: the material name has %zu characters; CalculiX and Abaqus "
+                         "take at most 80", n);
+  for (size_t k = 0; k < n; k++) {
+    const unsigned char c = (unsigned char)name[k];
+    if (c <= ' ' || c >= 127 || c == ',')
+      return cli_fail(cmd, "--name: character %zu of the material name is %s (a name is "
+                           "printable characters without blanks or commas)", k + 1,
+                      c == ',' ? "a comma" : c == '\n' || c == '\r' ? "a line break"
+                      : c == ' ' ? "a blank" : "not printable");
+  }
+  if (calculix && strncasecmp(name, "@ABAQUS_", 8) != 0 && strncasecmp(name, "@ABAQUSNL_", 10) != 0)
+    return cli_fail(cmd, "--name %s: CalculiX calls a user material only for names starting "
+                         "@ABAQUS_ (total Lagrangian; e.g. @ABAQUS_QRHYPER@CORTEX) or "
+                         "@ABAQUSNL_; use --for abaqus for Abaqus", name);
+  return 0;
+}
+
+int cli_target(const char *cmd, const char *fs, int *calculix) {
+  *calculix = 1;
+  if (!fs || strcmp(fs, "calculix") == 0) return 0;
+  if (strcmp(fs, "abaqus") == 0) {
+    *calculix = 0;
+    return 0;
+  }
+  return cli_fail(cmd, "--for: '%s' is not calculix or abaqus", fs);
 }
 
 void cli_json_array(FILE *f, const double *x, int n) {

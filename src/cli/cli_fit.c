@@ -82,7 +82,10 @@ static void gp_str(FILE *f, const char *s) {
 
 static int mkdir_p(const char *dir) {
   char buf[4096];
-  if (strlen(dir) >= sizeof buf) return -1;
+  if (strlen(dir) >= sizeof buf) {
+    errno = ENAMETOOLONG;
+    return -1;
+  }
   strcpy(buf, dir);
   for (char *p = buf + 1; *p; p++)
     if (*p == '/') {
@@ -92,13 +95,19 @@ static int mkdir_p(const char *dir) {
     }
   if (mkdir(buf, 0777) && errno != EEXIST) return -1;
   struct stat st;
-  return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+  if (stat(buf, &st) != 0) return -1;
+  if (!S_ISDIR(st.st_mode)) {
+    errno = ENOTDIR;
+    return -1;
+  }
+  return 0;
 }
 
 /* The *USER MATERIAL block exactly as `qrhyper props` prints it (cli_props, PROPS layout
  * of qrhyper.h), for the fitted material; to stdout or, with fd redirection, to a file.
  * Returns 0 on success. */
-static int props_block(const qrh_material *m, const char *matname, const char *path) {
+static int props_block(const qrh_material *m, const char *matname, const char *target,
+                       const char *path) {
   char pbuf[QRH_MAX_PARAMS * 26 + 8] = "";
   for (int j = 0; j < m->nparam; j++) {
     size_t n = strlen(pbuf);
@@ -112,6 +121,7 @@ static int props_block(const qrh_material *m, const char *matname, const char *p
   av[ac++] = "--params", av[ac++] = pbuf;
   av[ac++] = "--vol", av[ac++] = (char *)qrh_vol_name(m->vol);
   if (matname) av[ac++] = "--name", av[ac++] = (char *)matname;
+  if (target) av[ac++] = "--for", av[ac++] = (char *)target;
   av[ac] = NULL;
   if (!path) return cli_props(ac, av);
   fflush(stdout);
@@ -158,9 +168,13 @@ int cli_fit(int argc, char **argv) {
   static const char *const cmd = "fit";
   static const char *const opts[] = {"--model", "--case", "--vol", "--tension", "--compression",
                                      "--shear", "--weights", "--fix", "--start", "--out",
-                                     "--starts", "--name", "--repeat", NULL};
+                                     "--starts", "--name", "--for", "--repeat", NULL};
   static const char *const flags[] = {"--no-plot", NULL};
   if (cli_check_options(cmd, argc, argv, opts, flags)) return 2;
+  int calculix;
+  if (cli_target(cmd, cli_opt(argc, argv, "--for"), &calculix) ||
+      cli_check_material_name(cmd, cli_opt(argc, argv, "--name"), calculix))
+    return 2;
   const char *mname = cli_opt(argc, argv, "--model");
   if (!mname) return cli_fail(cmd, "--model NAME is required (see `qrhyper models`)");
   const qrh_model_type *t = qrh_model_find(mname);
@@ -307,7 +321,7 @@ int cli_fit(int argc, char **argv) {
     printf("small-strain moduli: not available (%s)\n", em.msg);
   printf("*USER MATERIAL block (qrhyper props):\n");
   fflush(stdout);
-  int have_block = props_block(&m, matname, NULL) == 0;
+  int have_block = props_block(&m, matname, cli_opt(argc, argv, "--for"), NULL) == 0;
   if (!have_block) printf("*USER MATERIAL block missing: `qrhyper props` failed for this material\n");
   printf("R2");
   for (int md = 0; md < 3; md++) {
@@ -379,7 +393,7 @@ int cli_fit(int argc, char **argv) {
                     "script %s is kept (gnuplot-nox)\n", path);
   if (have_block) {
     snprintf(path, ol + 64, "%s/umat_props.inp", out);
-    if (props_block(&m, matname, path) != 0)
+    if (props_block(&m, matname, cli_opt(argc, argv, "--for"), path) != 0)
       fprintf(stderr, "qrhyper fit: warning: could not write %s\n", path);
   }
   snprintf(path, ol + 64, "%s/fit.json", out);

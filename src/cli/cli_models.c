@@ -3,6 +3,7 @@
  * with its parameters, its small-strain moduli (qrh_material_moduli) checked against its
  * own DDSDDE at F = I, the smallest eigenvalue of that tangent (LAPACK dsyev), and a note
  * when the stretch and shear moduli differ (anisotropic at small strain). */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -68,15 +69,27 @@ static int describe(int argc, char **argv, const char *name) {
            mod.mu_shear[k], u, pl[k]);
   printf("kappa\t%.10g\t%s\tsmall-strain bulk modulus\n", mod.kappa, u);
   const double G = mod.mu_stretch, K = mod.kappa;
+  /* E and nu in forms that do not overflow for moduli near the double range */
+  const double E = 9.0 * G / (3.0 + G / K), nu = (3.0 - 2.0 * G / K) / (6.0 + 2.0 * G / K);
+  if (!isfinite(E) || !isfinite(nu) || !isfinite(dev) || !isfinite(eig[0]) || !isfinite(eig[5]))
+    return cli_fail("models", "model %s: the small-strain moduli are not finite in double "
+                              "precision (mu_stretch = %g, kappa = %g)", qrh_model_name(t), G, K);
   printf("E_stretch\t%.10g\t%s\tYoung's modulus 9 kappa mu_stretch / (3 kappa + mu_stretch)\n",
-         9 * K * G / (3 * K + G), u);
+         E, u);
   printf("nu_stretch\t%.10g\t-\tPoisson's ratio (3 kappa - 2 mu_stretch) / (6 kappa + 2 mu_stretch)\n",
-         (3 * K - 2 * G) / (6 * K + 2 * G));
+         nu);
   printf("moduli_source\t%s\n", mod.closed_form ? "closed form" : "DDSDDE at F = I");
   printf("tangent_check\t%.3g\tmax |DDSDDE(F = I) - D(moduli)| / max |D|\n",
          dmax > 0 ? dev / dmax : dev);
+  /* below 1e3 eps of the largest eigenvalue the smallest is round-off: the moduli span more
+   * than double precision resolves (kappa / mu beyond ~1e13) */
+  const int resolved = fabs(eig[0]) > 1e3 * DBL_EPSILON * fabs(eig[5]);
   printf("min_eigenvalue\t%.10g\t%s\t%s\n", eig[0], u,
-         eig[0] > 0 ? "tangent at F = I positive definite" : "tangent at F = I NOT positive definite");
+         !resolved ? "not resolvable in double precision (the smallest modulus is below "
+                     "round-off of the largest; from the moduli: positive definite when "
+                     "kappa, mu_stretch, mu_shear > 0)"
+         : eig[0] > 0 ? "tangent at F = I positive definite"
+                      : "tangent at F = I NOT positive definite");
   if (mod.isotropic) {
     printf("note\tisotropic at small strain (mu_stretch = mu_shear)\n");
   } else {

@@ -37,14 +37,14 @@ int cli_props(int argc, char **argv) {
     else if (strcmp(cs, "tl") == 0) mode = QRH_UMAT_TL;
     else return cli_fail(cmd, "--convention: '%s' is not auto, nlgeom or tl", cs);
   }
-  const char *fs = cli_opt(argc, argv, "--for");
-  int calculix = 1;
-  if (fs) {
-    if (strcmp(fs, "calculix") == 0) calculix = 1;
-    else if (strcmp(fs, "abaqus") == 0) calculix = 0;
-    else return cli_fail(cmd, "--for: '%s' is not calculix or abaqus", fs);
-  }
+  int calculix;
+  if (cli_target(cmd, cli_opt(argc, argv, "--for"), &calculix)) return 2;
   const char *name = cli_opt(argc, argv, "--name");
+  if (cli_check_material_name(cmd, name, calculix)) return 2;
+  if (!calculix && mode == QRH_UMAT_TL)
+    return cli_fail(cmd, "--convention tl with --for abaqus: Abaqus/Standard passes "
+                         "logarithmic strain increments and F, not the Green-Lagrange strain "
+                         "the total-Lagrangian convention reads; use auto or nlgeom");
   double props[QRH_UMAT_NHEAD + QRH_UMAT_NAXES + QRH_MAX_PARAMS];
   int n = 0;
   qrh_error e;

@@ -1,0 +1,176 @@
+/* test_cli.c - the qrhyper program against hostile input (issue 12: items 4, 7, 8): every
+ * case exits with status 2 and one line naming what is wrong, or succeeds where the input
+ * is valid. The program is run with exact argument vectors (fork + execv: a newline inside
+ * an argument reaches it unchanged). QRH_CLI names the program (make check sets it). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "qrh_test.h"
+
+static const char *cli(void) {
+  const char *c = getenv("QRH_CLI");
+  return c ? c : "build/qrhyper";
+}
+
+/* Run the CLI with argv (NULL-terminated, argv[0] ignored); stdout and stderr together
+ * into out (truncated to len - 1); returns the exit status (-1 on a signal). */
+static int run(const char *const *argv, char *out, size_t len) {
+  int fd[2];
+  if (pipe(fd) != 0) return -1;
+  pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fd[1], 1);
+    dup2(fd[1], 2);
+    close(fd[0]);
+    close(fd[1]);
+    char *av[64];
+    int n = 0;
+    av[n++] = (char *)cli();
+    for (int k = 1; argv[k] && n < 63; k++) av[n++] = (char *)argv[k];
+    av[n] = NULL;
+    execv(cli(), av);
+    _exit(127);
+  }
+  close(fd[1]);
+  size_t k = 0;
+  ssize_t r;
+  char junk[4096];
+  while ((r = read(fd[0], k + 1 < len ? out + k : junk, k + 1 < len ? len - 1 - k : sizeof junk)) > 0)
+    if (k + 1 < len) k += (size_t)r;
+  out[k < len ? k : len - 1] = '\0';
+  close(fd[0]);
+  int st;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+#define EXPECT(status, needle, ...)                                                        \
+  do {                                                                                     \
+    const char *const av_[] = {"qrhyper", __VA_ARGS__, NULL};                               \
+    const int st_ = run(av_, out, sizeof out);                                             \
+    const char *nd_ = (needle);                                                            \
+    if (st_ != (status) || (nd_ && !strstr(out, nd_)))                                     \
+      fail_msg("qrhyper %s %s ...: status %d (want %d), output: %.300s", av_[1], av_[2],   \
+               st_, (status), out);                                                        \
+  } while (0)
+
+/* Item 8: material names of `props` and `fit` (0.2 accepted a newline, which injected
+ * *STEP lines into the deck, 200 characters, an empty name, and no @ABAQUS_ prefix with
+ * --for calculix), and --convention tl with --for abaqus. */
+static void test_material_names(void **state) {
+  (void)state;
+  static char out[65536];
+  char longname[201];
+  memset(longname, 'A', 200);
+  longname[0] = '@';
+  longname[200] = '\0';
+  EXPECT(2, "line break", "props", "--model", "neo-hookean", "--name", "@ABAQUS_X\n*STEP");
+  EXPECT(2, "at most 80", "props", "--model", "neo-hookean", "--name", longname);
+  EXPECT(2, "empty", "props", "--model", "neo-hookean", "--name", "");
+  EXPECT(2, "comma", "props", "--model", "neo-hookean", "--name", "@ABAQUS_A,B");
+  EXPECT(2, "@ABAQUS_", "props", "--model", "neo-hookean", "--name", "TISSUE");
+  EXPECT(0, "*MATERIAL, NAME=TISSUE", "props", "--model", "neo-hookean", "--name", "TISSUE",
+         "--for", "abaqus");
+  EXPECT(0, "*MATERIAL, NAME=@ABAQUS_QRHYPER@CORTEX", "props", "--model", "neo-hookean",
+         "--name", "@ABAQUS_QRHYPER@CORTEX");
+  EXPECT(2, "Green-Lagrange", "props", "--model", "neo-hookean", "--convention", "tl", "--for",
+         "abaqus");
+  /* fit checks the name before anything is fitted or written */
+  EXPECT(2, "line break", "fit", "--model", "neo-hookean", "--name", "@ABAQUS_X\n*STEP",
+         "--tension", "verification/data/brain/cortex_tension.csv");
+  EXPECT(2, "@ABAQUS_", "fit", "--model", "neo-hookean", "--name", "TISSUE", "--tension",
+         "verification/data/brain/cortex_tension.csv");
+}
+
+/* Item 7: messages that say what is wrong. */
+static void test_messages(void **state) {
+  (void)state;
+  static char out[65536];
+  /* F beyond the double range: not "det F = 1e+200 must be > 0" */
+  EXPECT(2, "range of double precision", "eval", "--model", "neo-hookean", "--F",
+         "1e200,0,0,0,1e200,0,0,0,1e200");
+  if (strstr(out, "must be > 0")) fail_msg("misleading: %s", out);
+  EXPECT(2, "range of double precision", "eval", "--model", "neo-hookean", "--F",
+         "1e-200,0,0,0,1e-200,0,0,0,1e-200");
+  /* a subnormal entry is a number; 1e-400 underflows; 1e400 overflows */
+  EXPECT(0, "\"cauchy\"", "eval", "--model", "neo-hookean", "--F", "1,1e-320,0,0,1,0,0,0,1");
+  EXPECT(2, "underflows", "eval", "--model", "neo-hookean", "--F", "1e-400,0,0,0,1,0,0,0,1");
+  EXPECT(2, "outside the double range", "eval", "--model", "neo-hookean", "--F",
+         "1e400,0,0,0,1,0,0,0,1");
+  /* moduli at the edge of the double range: a clear message, never LAPACK's info code or
+   * an inf printed with status 0; below it the smallest eigenvalue is called unresolvable */
+  EXPECT(2, "not finite in double precision", "models", "--describe", "neo-hookean",
+         "--params", "1,1e308");
+  if (strstr(out, "dsyev")) fail_msg("LAPACK message: %s", out);
+  EXPECT(0, "not resolvable in double precision", "models", "--describe", "neo-hookean",
+         "--params", "1,1e300");
+  if (strstr(out, "\tinf\t") || strstr(out, "\t-inf\t") || strstr(out, "nan"))
+    fail_msg("non-finite value printed: %s", out);
+  /* an over-long --out: the reason, not "(Success)" */
+  static char longdir[5001];
+  memset(longdir, 'd', 5000);
+  longdir[5000] = '\0';
+  EXPECT(2, NULL, "fit", "--model", "neo-hookean", "--tension",
+         "verification/data/brain/cortex_tension.csv", "--out", longdir, "--no-plot");
+  if (strstr(out, "Success")) fail_msg("errno-less message: %.200s", out);
+  /* a 100 kB argument is not echoed in full */
+  static char big[100001];
+  memset(big, 'x', 100000);
+  big[100000] = '\0';
+  EXPECT(2, "characters cut", "eval", "--model", big, "--F", "1,0,0,0,1,0,0,0,1");
+  if (strlen(out) > 1000) fail_msg("error line of %zu characters", strlen(out));
+}
+
+/* Item 4: `verify mixed` input files. 0.2 split lines over 1023 bytes (text past byte 1023
+ * of a # comment ran as a statement), dropped `converge 1e300 1` and `converge -3 1`
+ * silently (1e300 -> int is undefined behaviour) and turned `rtol -1` into 1e-12. */
+static void test_verify_mixed_input(void **state) {
+  (void)state;
+  static char out[65536];
+  static const char *const base =
+      "model neo-hookean\nF11 0:1 1:1.1\nF21 0\nF31 0\nF32 0\nS22 0\nS33 0\nS12 0\nS13 0\nS23 0\n";
+  struct { const char *extra; const char *needle; int status; } cases[] = {
+      {"converge 1e300 1\n", "MAXIT", 2},
+      {"converge -3 1\n", "MAXIT", 2},
+      {"converge 6 -1\n", "QUAD", 2},
+      {"rtol -1\n", "rtol = -1", 2},
+      {"atol -1\n", "atol = -1", 2},
+      {"expect 1 F22 0.95 -1\n", "tolerance", 2},
+      {"converge 6 10\n", NULL, 0},
+      {NULL, "longer than", 2}, /* a 2000-character comment line */
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    char path[] = "/tmp/qrh_mixedXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(base, f);
+    if (cases[k].extra) {
+      fputs(cases[k].extra, f);
+    } else {
+      fputs("# ", f);
+      for (int j = 0; j < 2000; j++) fputc(j == 1500 ? ' ' : 'c', f);
+      fputs(" S11 5\n", f); /* 0.2 ran this as a statement */
+    }
+    fclose(f);
+    const char *const av[] = {"qrhyper", "verify", "mixed", path, "--quiet", NULL};
+    const int st = run(av, out, sizeof out);
+    unlink(path);
+    if (st != cases[k].status || (cases[k].needle && !strstr(out, cases[k].needle)))
+      fail_msg("verify mixed with '%s': status %d (want %d): %.300s",
+               cases[k].extra ? cases[k].extra : "(long comment)", st, cases[k].status, out);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_material_names),
+      cmocka_unit_test(test_messages),
+      cmocka_unit_test(test_verify_mixed_input),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
