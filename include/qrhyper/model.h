@@ -60,6 +60,7 @@
 #endif
 
 #include <complex.h>
+#include <math.h> /* HUGE_VAL (QRH_INF) */
 #undef I /* complex.h's I would shadow index names; use _Complex_I */
 
 typedef double _Complex qrh_cx;
