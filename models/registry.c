@@ -17,6 +17,8 @@
   X(arruda_boyce)           \
   X(qr_neo_hookean)         \
   X(qr_mooney_rivlin)       \
+  X(qr_coupled)             \
+  X(qr_coupled_2)           \
   X(qr_separable)           \
   X(qr_separable_2)         \
   X(qr_separable_3)         \

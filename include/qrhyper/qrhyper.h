@@ -415,21 +415,40 @@ enum qrh_fit_pstate {
 };
 #define QRH_FIT_MAX_STARTS 8
 
+/* Objective. BALANCED (default): each mode's residuals divided by the square root of that
+ * mode's spread SS_tot = sum_i (y_i - mean y)^2, so the cost is sum_m w_m (1 - R^2_m) and
+ * no mode dominates because its stresses are larger; SSE: sum_m w_m sum_i (P - y)^2. */
+enum qrh_fit_objective { QRH_FIT_BALANCED = 0, QRH_FIT_SSE = 1 };
+const char *qrh_fit_objective_name(int objective); /* "balanced", "sse"; NULL out of range */
+
 typedef struct qrh_fit_problem {
   const qrh_model_type *type;
   const qrh_case *kase;                     /* NULL: default case */
   int vol;                                  /* enum qrh_vol */
   const qrh_fit_data *data[QRH_FIT_NMODES]; /* NULL when the mode is not given */
-  double weight[QRH_FIT_NMODES];            /* objective sum_m w_m sum_i (P - y)^2 */
+  int objective;                            /* enum qrh_fit_objective (default BALANCED) */
+  double weight[QRH_FIT_NMODES];            /* w_m of the objective (default 1) */
   int fixed[QRH_MAX_PARAMS];                /* 1: held at fix_value */
   double fix_value[QRH_MAX_PARAMS];
   int has_start[QRH_MAX_PARAMS];            /* 1: every start begins at start[] */
   double start[QRH_MAX_PARAMS];
-  int max_iter; /* per start (default 300) */
+  int max_iter; /* Jacobian evaluations per start (default 300) */
   int nstarts;  /* 1 .. QRH_FIT_MAX_STARTS (default 6) */
+  /* Orientation average (QR models): the shear data are fitted as the mean of the simple-
+   * shear responses in the six directions e_i (x) e_j (i != j; qrh_fit_shear_response). */
+  int shear_average;
+  /* Stability constraint (qrh_stability_*): when stab_on, the fit is constrained to
+   * parameters strongly elliptic on the paths of stab_range (penalty on the smallest
+   * acoustic-tensor eigenvalue, increased until the constraint holds). */
+  int stab_on;
+  struct qrh_stab_range {
+    double lmin, lmax; /* stretch range of the uniaxial/equibiaxial/planar paths */
+    double gmax;       /* amount of shear of the simple-shear paths (all six directions) */
+  } stab_range;
 } qrh_fit_problem;
 
-/* Defaults: weights 1, nothing fixed, max_iter 300, nstarts 6. */
+/* Defaults: balanced objective, weights 1, nothing fixed, max_iter 300, nstarts 6, no
+ * orientation average, no stability constraint. */
 void qrh_fit_problem_init(qrh_fit_problem *pb, const qrh_model_type *type);
 
 typedef struct qrh_fit_result {
@@ -437,9 +456,17 @@ typedef struct qrh_fit_result {
   double p[QRH_MAX_PARAMS];  /* best parameters (fixed/dropped at their values) */
   int state[QRH_MAX_PARAMS]; /* enum qrh_fit_pstate */
   int nfree;
-  double cost;               /* sum_m w_m sum_i (P - y)^2 at p */
-  int converged;             /* the best start met a convergence test */
-  int iterations;            /* LM iterations of the best start */
+  int objective;             /* the objective used (enum qrh_fit_objective) */
+  double scale[QRH_FIT_NMODES]; /* residual divisor per mode: sqrt(SS_tot / w) (balanced)
+                                   or 1 / sqrt(w) (sse); 0 when the mode is not given */
+  double cost;               /* the objective at p */
+  double start_value;        /* the objective at the best start's starting point */
+  double kkt;                /* first-order optimality at p: max over free parameters of
+                                |r . dr/dp_j| / (|r| |dr/dp_j|), bound-aware (0 = stationary) */
+  int converged;             /* the best start met a convergence test, reduced the cost (or
+                                started stationary) and ended first-order stationary
+                                (kkt <= 1e-5) */
+  int iterations;            /* Jacobian evaluations of the best start */
   int total_iterations;      /* over all starts */
   int best_start;
   int nstarts;
@@ -447,18 +474,116 @@ typedef struct qrh_fit_result {
   int start_iter[QRH_FIT_MAX_STARTS];
   int start_conv[QRH_FIT_MAX_STARTS];
   int npts[QRH_FIT_NMODES];    /* 0 when the mode was not given */
-  double r2[QRH_FIT_NMODES];   /* 1 - SS_res / SS_tot per mode */
+  double r2[QRH_FIT_NMODES];   /* 1 - SS_res / SS_tot per mode; -HUGE_VAL when the data of
+                                  the mode have no spread (SS_tot = 0) and SS_res > 0 */
   double rmse[QRH_FIT_NMODES]; /* sqrt(SS_res / n) */
-  char reason[96];             /* what stopped the best start */
+  char reason[128];            /* what stopped the best start */
+  /* Uncertainty (linearized, at p): standard errors s^2 (J^T J)^-1 with s^2 = cost /
+   * (n - nfree) and J = d(residual)/dp; correlations. stderr_p = HUGE_VAL when the
+   * parameter is not identifiable (rank-deficient J); 0 for parameters not fitted. */
+  double stderr_p[QRH_MAX_PARAMS];
+  double corr[QRH_MAX_PARAMS * QRH_MAX_PARAMS]; /* corr[np * j + k] */
+  int rank;                    /* numerical rank of J (free columns) */
+  /* Stability constraint (when stab_on): penalty weight of the final round, the smallest
+   * acoustic-tensor eigenvalue on the constrained paths at p (>= 0: constraint met) and
+   * the cost the unconstrained fit reached from the same starts. */
+  int stab_rounds;
+  double stab_min_eig;
+  double unconstrained_cost;
 } qrh_fit_result;
 
 /* Fit. Errors: ARG (no data, bad problem), PARAM_RANGE (fixed/start value outside its
- * interval), NOCONV (no start produced an admissible point), UNSUPPORTED. A fit that
- * stops at the iteration limit returns QRH_OK with converged = 0. */
+ * interval), NOCONV (no start has a finite objective or every start failed),
+ * UNSUPPORTED. A fit that stops without meeting the convergence tests returns QRH_OK with
+ * converged = 0 and the reason. */
 int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err);
 /* R^2 and RMSE of material m on data d. */
 int qrh_fit_score(const qrh_material *m, const qrh_fit_data *d, double *r2, double *rmse,
                   qrh_error *err);
+
+/* Orientation of the shear test (QR models depend on the material frame, THEORY section 1):
+ * simple shear F = I + g e_i (x) e_j in one of the six directions, response P_ij =
+ * sigma_ij; QRH_FIT_SHEAR_AVERAGE = the mean of the six. QRH_FIT_SHEAR_12 is the test of
+ * qrh_fit_response. */
+enum qrh_fit_shear_dir {
+  QRH_FIT_SHEAR_12 = 0, QRH_FIT_SHEAR_21, QRH_FIT_SHEAR_13, QRH_FIT_SHEAR_31,
+  QRH_FIT_SHEAR_23, QRH_FIT_SHEAR_32, QRH_FIT_SHEAR_AVERAGE, QRH_FIT_NSHEAR_DIRS = 6
+};
+const char *qrh_fit_shear_dir_name(int dir); /* "e1(x)e2", ..., "average"; NULL out of range */
+/* Shear response in direction dir (derivatives as qrh_fit_response). */
+int qrh_fit_shear_response(const qrh_material *m, int dir, double g, unsigned long dmask,
+                           double *P, double *dP, qrh_error *err);
+/* Kinematic uniaxial test along the unit axis n: isochoric F = l n (x) n + l^(-1/2)
+ * (I - n (x) n); response (sigma_nn - sigma_tt) / l with sigma_tt the mean lateral normal
+ * stress (equals P11 of qrh_fit_response along e1 for a laterally symmetric model). */
+int qrh_fit_axis_response(const qrh_material *m, const double n[3], double l, double *P,
+                          qrh_error *err);
+
+/* ============================================================ stability [section 10] */
+/* First elasticity tensor A_iJkL = dP_iJ / dF_kL at F (P = F S): from the library's
+ * 2nd Piola-Kirchhoff stress and material tangent, A = delta_ik S_JL + F_iI F_kK L_IJKL;
+ * A[27 i + 9 J + 3 k + L]; P[9] row major (may be NULL). */
+int qrh_first_elasticity(const qrh_material *m, const double F[9], double P[9], double A[81],
+                         qrh_error *err);
+/* Strong ellipticity at F: the smallest eigenvalue q of the acoustic tensor
+ * Q(N)_ik = A_iJkL N_J N_L over unit reference directions N (a dense set of 141
+ * directions, then alternating minimization over N and the amplitude a); q > 0 is strong
+ * ellipticity. N and a (may be NULL) receive the minimizing pair. */
+int qrh_ellipticity(const qrh_material *m, const double F[9], double *q, double N[3],
+                    double a[3], qrh_error *err);
+
+/* The stability report (Abaqus's material evaluation does the Drucker part): along each
+ * path, from the reference state outward, the interval around it where
+ *   ell  the acoustic tensor is positive definite (qrh_ellipticity),
+ *   sym  the symmetric part of DDSDDE is positive definite,
+ *   dru  Drucker's condition d sigma : d eps > 0 holds for the path's own increment
+ *        (d sigma from DDSDDE and the spin, THEORY section 5),
+ * stretch paths for l in [0.1, 10], shear paths for g in [0, 10], each boundary found on a
+ * geometric grid and refined by bisection. The stress-free lateral conditions are solved
+ * with qrh_mixed_newton (the material as given, with its kappa). */
+enum qrh_stab_path {
+  QRH_STAB_UNIAXIAL_1 = 0, /* F11 = l, sigma22 = sigma33 = 0 */
+  QRH_STAB_UNIAXIAL_2,     /* F22 = l */
+  QRH_STAB_UNIAXIAL_3,     /* F33 = l */
+  QRH_STAB_UNIAXIAL_OFF,   /* isochoric F = l n (x) n + l^(-1/2) (I - n (x) n), n = (e1 + e2)/sqrt 2 */
+  QRH_STAB_EQUIBIAXIAL_12, /* F11 = F22 = l, sigma33 = 0 */
+  QRH_STAB_EQUIBIAXIAL_23, /* F22 = F33 = l, sigma11 = 0 */
+  QRH_STAB_PLANAR_12,      /* F11 = l, F22 = 1, sigma33 = 0 */
+  QRH_STAB_PLANAR_32,      /* F33 = l, F22 = 1, sigma11 = 0 */
+  QRH_STAB_SHEAR_12,       /* F = I + g e1 (x) e2 (aligned) */
+  QRH_STAB_SHEAR_21,       /* F = I + g e2 (x) e1 (reversed) */
+  QRH_STAB_SHEAR_13, QRH_STAB_SHEAR_31, QRH_STAB_SHEAR_23, QRH_STAB_SHEAR_32,
+  QRH_STAB_VOLUMETRIC,     /* F = l I */
+  QRH_STAB_NPATHS
+};
+const char *qrh_stab_path_name(int path); /* "uniaxial-1", ...; NULL out of range */
+/* 1 for the shear paths (x = g >= 0), 0 for the stretch paths (x = l around 1). */
+int qrh_stab_path_is_shear(int path);
+/* The deformation gradient of a path at x (stress-free lateral conditions not applied:
+ * the guess qrh_stability_report starts its Newton solve from). */
+void qrh_stab_path_F(int path, double x, double F[9]);
+
+enum { QRH_STAB_ELL = 0, QRH_STAB_SYM = 1, QRH_STAB_DRU = 2, QRH_STAB_NCRIT = 3 };
+typedef struct qrh_stab_path_result {
+  int path;
+  /* per criterion: the stable interval [lo, hi] around the reference state (stretch
+   * paths lo <= 1 <= hi; shear paths lo = 0), and the smallest criterion value over
+   * the interval of twice the data range (qrh_stab_report.check; HUGE_VAL when unchecked) */
+  double lo[QRH_STAB_NCRIT], hi[QRH_STAB_NCRIT];
+  double reached_lo, reached_hi; /* states that could be solved */
+  double at_x[QRH_STAB_NCRIT];   /* where the first loss was found (NAN: none) */
+  double value_at[QRH_STAB_NCRIT]; /* the criterion value just past the boundary */
+} qrh_stab_path_result;
+
+typedef struct qrh_stab_report {
+  qrh_stab_path_result path[QRH_STAB_NPATHS];
+  /* summary over paths: common stable stretch interval and shear amount per criterion */
+  double lmin[QRH_STAB_NCRIT], lmax[QRH_STAB_NCRIT], gmax[QRH_STAB_NCRIT];
+  int states;         /* states evaluated */
+  double seconds;     /* wall time */
+} qrh_stab_report;
+
+int qrh_stability_report(const qrh_material *m, qrh_stab_report *rep, qrh_error *err);
 
 /* =============================================== mixed-boundary material-point driver */
 /* Along a piecewise-linear path each of the 9 components of F is prescribed or free and

@@ -11,7 +11,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "qrh_internal.h"
+#include "fit_internal.h"
 
 #define FIT_CX_H 1e-30
 #define FIT_NEWTON_MAX 60
@@ -126,6 +126,103 @@ static int fit_shear(const qrh_material *m0, double g, unsigned long dmask, doub
       if (st != QRH_OK) return st;
       dP[j] = ds[QRH_12];
     }
+  return QRH_OK;
+}
+
+static const int shear_dirs[QRH_FIT_NSHEAR_DIRS][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}, {1, 2}, {2, 1}};
+static const char *const shear_dir_names[QRH_FIT_NSHEAR_DIRS + 1] = {
+    "e1(x)e2", "e2(x)e1", "e1(x)e3", "e3(x)e1", "e2(x)e3", "e3(x)e2", "average"};
+
+const char *qrh_fit_shear_dir_name(int dir) {
+  return dir >= 0 && dir <= QRH_FIT_SHEAR_AVERAGE ? shear_dir_names[dir] : NULL;
+}
+
+/* Simple shear F = I + g e_i (x) e_j: P_ij = sigma_ij (F^-T = I - g e_j (x) e_i leaves the
+ * ij column unchanged). */
+static int shear_dir(const qrh_material *m0, int dir, double g, unsigned long dmask, double *P,
+                     double *dP, qrh_error *err) {
+  if (!isfinite(g)) return qrhi_error_set(err, QRH_ERR_DOMAIN, "shear test: amount %g not finite", g);
+  qrh_material m = *m0;
+  m.has_axes = 0;
+  const int i = shear_dirs[dir][0], j = shear_dirs[dir][1], v = qrh_voigt(i, j);
+  double F[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  F[3 * i + j] = g;
+  qrh_point pt;
+  int st = qrh_eval(&m, F, 0, &pt, err);
+  if (st != QRH_OK) return st;
+  *P = pt.cauchy[v];
+  if (dP)
+    for (int k = 0; k < m.nparam; k++) {
+      dP[k] = 0;
+      if (!(dmask >> k & 1ul)) continue;
+      double ds[6];
+      st = dsigma_dp(&m, F, k, ds, err);
+      if (st != QRH_OK) return st;
+      dP[k] = ds[v];
+    }
+  return QRH_OK;
+}
+
+int qrh_fit_shear_response(const qrh_material *m, int dir, double g, unsigned long dmask,
+                           double *P, double *dP, qrh_error *err) {
+  if (!m || !m->type || !P) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_shear_response: NULL argument");
+  if (dir >= 0 && dir < QRH_FIT_NSHEAR_DIRS) return shear_dir(m, dir, g, dmask, P, dP, err);
+  if (dir != QRH_FIT_SHEAR_AVERAGE)
+    return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_shear_response: unknown direction %d", dir);
+  double sum = 0, ds[QRH_MAX_PARAMS] = {0};
+  for (int d = 0; d < QRH_FIT_NSHEAR_DIRS; d++) {
+    double Pd, dPd[QRH_MAX_PARAMS];
+    int st = shear_dir(m, d, g, dmask, &Pd, dP ? dPd : NULL, err);
+    if (st != QRH_OK) return st;
+    sum += Pd;
+    if (dP)
+      for (int k = 0; k < m->nparam; k++) ds[k] += dPd[k];
+  }
+  *P = sum / QRH_FIT_NSHEAR_DIRS;
+  if (dP)
+    for (int k = 0; k < m->nparam; k++) dP[k] = ds[k] / QRH_FIT_NSHEAR_DIRS;
+  return QRH_OK;
+}
+
+int qrh_fit_axis_response(const qrh_material *m0, const double n[3], double l, double *P,
+                          qrh_error *err) {
+  if (!m0 || !m0->type || !n || !P) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_axis_response: NULL argument");
+  const double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(nn > 0) || !isfinite(nn)) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_axis_response: axis must be finite and non-zero");
+  if (!(l > 0) || !isfinite(l)) return qrhi_error_set(err, QRH_ERR_DOMAIN, "axis test: stretch %g must be finite and > 0", l);
+  qrh_material m = *m0;
+  m.has_axes = 0;
+  const double u[3] = {n[0] / nn, n[1] / nn, n[2] / nn}, lt = 1.0 / sqrt(l);
+  double F[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) F[3 * i + j] = (l - lt) * u[i] * u[j] + (i == j ? lt : 0.0);
+  qrh_point pt;
+  int st = qrh_eval(&m, F, 0, &pt, err);
+  if (st != QRH_OK) return st;
+  double snn = 0, tr = 0;
+  for (int i = 0; i < 3; i++) {
+    tr += pt.cauchy[i];
+    for (int j = 0; j < 3; j++) snn += u[i] * pt.cauchy[qrh_voigt(i, j)] * u[j];
+  }
+  *P = (snn - 0.5 * (tr - snn)) / l;
+  return QRH_OK;
+}
+
+int qrhi_fit_score_average(const qrh_material *m, const qrh_fit_data *d, double *r2,
+                           double *rmse, qrh_error *err) {
+  if (!m || !d || d->n < 1) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_score: no data");
+  double mean = 0, ssr = 0, sst = 0;
+  for (int i = 0; i < d->n; i++) mean += d->y[i];
+  mean /= d->n;
+  for (int i = 0; i < d->n; i++) {
+    double P;
+    int st = qrh_fit_shear_response(m, QRH_FIT_SHEAR_AVERAGE, d->x[i], 0, &P, NULL, err);
+    if (st != QRH_OK) return st;
+    ssr += (P - d->y[i]) * (P - d->y[i]);
+    sst += (d->y[i] - mean) * (d->y[i] - mean);
+  }
+  if (r2) *r2 = sst > 0 ? 1.0 - ssr / sst : (ssr == 0 ? 1.0 : -HUGE_VAL);
+  if (rmse) *rmse = sqrt(ssr / d->n);
   return QRH_OK;
 }
 

@@ -1,89 +1,112 @@
-/* lm.c - Levenberg-Marquardt fit of model parameters to test curves (qrhyper.h: qrh_fit_run).
+/* lm.c - least-squares fit of model parameters to test curves (qrhyper.h: qrh_fit_run).
  *
- * Objective: f(p) = sum_m w_m sum_i (P_m(x_i; p) - y_i)^2 over the given modes, residuals
- * r_i = sqrt(w_m) (P - y). Parameters are mapped to unconstrained u (THEORY section 6
- * admissibility, intervals of the registry rows):
- *   (lo, inf)  p = lo + e^u      (-inf, hi)  p = hi - e^u
- *   (lo, hi)   p = lo + (hi - lo) / (1 + e^-u)      (-inf, inf)  p = u
+ * Objective (qrh_fit_objective): residuals r_i = (P_m(x_i; p) - y_i) / s_m with
+ *   balanced  s_m = sqrt(SS_tot,m / w_m): cost = sum_m w_m (1 - R^2_m)   (default)
+ *   sse       s_m = 1 / sqrt(w_m):          cost = sum_m w_m sum_i (P - y)^2
+ * plus, with the stability constraint, penalty rows (src/fit/stability.c).
+ * Parameters are mapped to unconstrained u (THEORY.md section 6 admissibility, the
+ * intervals of the registry rows), stress-unit parameters relative to the data's modulus
+ * scale S (so that a fit works in any stress unit):
+ *   (lo, inf)  p = lo + S e^u      (-inf, hi)  p = hi - S e^u
+ *   (lo, hi)   p = lo + (hi - lo) / (1 + e^-u)      (-inf, inf)  p = S u
  *   NONZERO with lo < 0 < hi: the sign of the start is kept (interval (0, hi) or (lo, 0)).
- * Every trial point goes through qrh_material_setup (intervals and the model's check);
- * an inadmissible or non-evaluable trial is rejected like an uphill step.
- * Exact Jacobian dr/du = sqrt(w) dP/dp dp/du (qrh_fit_response: complex step +
- * implicit lateral-stretch derivative). Step: the damped, Marquardt-scaled least-squares
- * problem [J; sqrt(lambda) D] d = [-r; 0] solved by LAPACK dgels (QR); damping update of
- * Nielsen (1999). Parameters whose Jacobian column vanishes at every start (e.g. kappa at
- * J = 1) are dropped and held. */
+ * Every trial point goes through qrh_material_setup (intervals and the model's check); an
+ * inadmissible or non-evaluable trial point gets a residual vector 10 times longer than
+ * the last accepted one, so the optimizer rejects it like an uphill step.
+ * Exact Jacobian dr/du = dP/dp dp/du / s_m (qrh_fit_response: complex step + implicit
+ * lateral-stretch derivative). Optimizer: MINPACK's lmder (cminpack, Debian
+ * libcminpack-dev; More's trust-region Levenberg-Marquardt with scaling from the column
+ * norms) - chosen over the former hand-written LM and GSL's gsl_multifit_nlinear by the
+ * comparison in docs/CALIBRATION.md.
+ * Convergence (qrh_fit_result.converged) is decided after the optimizer, in p: the cost
+ * must be finite and not above the starting value, and the bound-aware gradient cosine
+ * (kkt) at most 1e-5: for a free parameter at (numerically) its bound only a gradient
+ * pointing into the interval counts. Parameters whose Jacobian column vanishes at every
+ * start (e.g. kappa at J = 1) are dropped and held. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "qrh_internal.h"
+#include <cminpack-1/cminpack.h>
 
-extern void dgels_(const char *trans, const int *m, const int *n, const int *nrhs, double *a,
-                   const int *lda, double *b, const int *ldb, double *work, const int *lwork,
-                   int *info);
+#include "qrh_internal.h"
+#include "fit_internal.h"
+
+#define FIT_KKT_TOL 1e-5
 
 enum { T_ID = 0, T_LO, T_HI, T_BOX };
 
 typedef struct {
   int kind;
-  double lo, hi;
+  double lo, hi, s; /* s: scale of the map (S for stress-unit parameters, else 1) */
 } xform;
 
 typedef struct {
   const qrh_fit_problem *pb;
-  int np, nf, mtot;
-  int idx[QRH_MAX_PARAMS];   /* free parameter k -> parameter index */
+  int np, nf, mdata, mtot; /* data rows, all rows (data + stability penalty) */
+  int idx[QRH_MAX_PARAMS];  /* free parameter k -> parameter index */
   int state[QRH_MAX_PARAMS];
   double hold[QRH_MAX_PARAMS];
-  xform xf[QRH_MAX_PARAMS];  /* per parameter index */
-  double *r, *Jm, *rt, *A, *b, *work;  /* work arrays */
-  int lwork;
+  xform xf[QRH_MAX_PARAMS]; /* per parameter index */
+  double sdiv[QRH_FIT_NMODES]; /* residual divisor per mode */
+  double S;                    /* modulus scale of the data (stress unit) */
+  double *r, *Jm;              /* work arrays (mtot, mtot x np) */
+  double last_norm;            /* |r| of the last successful evaluation */
+  int nfail;                   /* rejected (inadmissible / non-evaluable) trial points */
+  qrhi_stab_penalty *pen;      /* stability penalty (NULL: none) */
 } lm_ctx;
+
+const char *qrh_fit_objective_name(int objective) {
+  return objective == QRH_FIT_BALANCED ? "balanced" : objective == QRH_FIT_SSE ? "sse" : NULL;
+}
 
 void qrh_fit_problem_init(qrh_fit_problem *pb, const qrh_model_type *type) {
   memset(pb, 0, sizeof *pb);
   pb->type = type;
   pb->vol = QRH_VOL_QUADRATIC;
+  pb->objective = QRH_FIT_BALANCED;
   for (int m = 0; m < QRH_FIT_NMODES; m++) pb->weight[m] = 1.0;
   pb->max_iter = 300;
   pb->nstarts = 6;
+  pb->stab_range.lmin = 0.8, pb->stab_range.lmax = 1.2, pb->stab_range.gmax = 0.4;
 }
 
 static double to_p(const xform *t, double u) {
   switch (t->kind) {
-    case T_LO: return t->lo + exp(u);
-    case T_HI: return t->hi - exp(u);
+    case T_LO: return t->lo + t->s * exp(u);
+    case T_HI: return t->hi - t->s * exp(u);
     case T_BOX: return t->lo + (t->hi - t->lo) / (1.0 + exp(-u));
-    default: return u;
+    default: return t->s * u;
   }
 }
 static double dp_du(const xform *t, double u) {
   switch (t->kind) {
-    case T_LO: return exp(u);
-    case T_HI: return -exp(u);
+    case T_LO: return t->s * exp(u);
+    case T_HI: return -t->s * exp(u);
     case T_BOX: {
       double s = 1.0 / (1.0 + exp(-u));
       return (t->hi - t->lo) * s * (1.0 - s);
     }
-    default: return 1.0;
+    default: return t->s;
   }
 }
 /* u of p; p strictly inside the effective interval (caller nudges). */
 static double to_u(const xform *t, double p) {
   switch (t->kind) {
-    case T_LO: return log(p - t->lo);
-    case T_HI: return log(t->hi - p);
+    case T_LO: return log((p - t->lo) / t->s);
+    case T_HI: return log((t->hi - p) / t->s);
     case T_BOX: return log((p - t->lo) / (t->hi - p));
-    default: return p;
+    default: return p / t->s;
   }
 }
 
+int qrhi_fit_is_stress_unit(const char *u) { return u && strstr(u, "Pa") != NULL; }
+
 /* Effective interval and transform for parameter info pi at start value p; moves p
  * strictly inside when it sits on a closed bound. */
-static void make_xform(const qrh_param_info *pi, double *p, xform *t) {
+static void make_xform(const qrh_param_info *pi, double S, double *p, xform *t) {
   double lo = pi->lo, hi = pi->hi;
   if ((pi->flags & QRH_PARAM_NONZERO) && lo < 0 && hi > 0) {
     if (*p >= 0) lo = 0;
@@ -92,8 +115,9 @@ static void make_xform(const qrh_param_info *pi, double *p, xform *t) {
   int flo = isfinite(lo), fhi = isfinite(hi);
   t->lo = lo, t->hi = hi;
   t->kind = flo && fhi ? T_BOX : flo ? T_LO : fhi ? T_HI : T_ID;
+  t->s = qrhi_fit_is_stress_unit(pi->unit) ? S : 1.0;
   double span = flo && fhi ? hi - lo : 1.0;
-  double eps = 1e-6 * (fabs(*p) > 0 ? fabs(*p) : 1.0);
+  double eps = 1e-6 * (fabs(*p) > 0 ? fabs(*p) : t->s);
   if (eps > 1e-3 * span) eps = 1e-3 * span;
   if (flo && *p <= lo) *p = lo + eps;
   if (fhi && *p >= hi) *p = hi - eps;
@@ -105,20 +129,29 @@ static void params_of(const lm_ctx *c, const double *u, double *p) {
   for (int k = 0; k < c->nf; k++) p[c->idx[k]] = to_p(&c->xf[c->idx[k]], u[k]);
 }
 
-static int make_material(const qrh_fit_problem *pb, const double *p, qrh_material *m,
-                         qrh_error *err) {
+int qrhi_fit_material(const qrh_fit_problem *pb, const double *p, qrh_material *m,
+                      qrh_error *err) {
   int st = qrh_material_setup(m, pb->type, pb->kase, p, qrh_model_nparam(pb->type), err);
   if (st == QRH_OK) st = qrh_material_set_vol(m, pb->vol, err);
   return st;
 }
 
+/* The forward response of one data point (the shear mode through the orientation average
+ * when the problem asks for it). */
+static int point_response(const qrh_fit_problem *pb, const qrh_material *m, int md, double x,
+                          unsigned long mask, double *P, double *dP, qrh_error *err) {
+  if (md == QRH_FIT_SHEAR && pb->shear_average)
+    return qrh_fit_shear_response(m, QRH_FIT_SHEAR_AVERAGE, x, mask, P, dP, err);
+  return qrh_fit_response(m, md, x, mask, P, dP, err);
+}
+
 /* Residuals r (mtot) and, if Jm != NULL, the Jacobian (column-major mtot x nf) w.r.t. u.
  * With all_cols, Jm has np columns (one per parameter, derivative w.r.t. p) instead. */
-static int residuals(const lm_ctx *c, const double *p, const double *u, double *r,
-                     double *Jm, int all_cols, qrh_error *err) {
+static int residuals(lm_ctx *c, const double *p, const double *u, double *r, double *Jm,
+                     int all_cols, qrh_error *err) {
   const qrh_fit_problem *pb = c->pb;
   qrh_material m;
-  int st = make_material(pb, p, &m, err);
+  int st = qrhi_fit_material(pb, p, &m, err);
   if (st != QRH_OK) return st;
   unsigned long mask = 0;
   if (all_cols)
@@ -130,21 +163,36 @@ static int residuals(const lm_ctx *c, const double *p, const double *u, double *
   for (int md = 0; md < QRH_FIT_NMODES; md++) {
     const qrh_fit_data *d = pb->data[md];
     if (!d) continue;
-    double sw = sqrt(pb->weight[md]);
+    const double is = 1.0 / c->sdiv[md];
     for (int q = 0; q < d->n; q++, i++) {
       double P;
-      st = qrh_fit_response(&m, md, d->x[q], Jm ? mask : 0, &P, Jm ? dP : NULL, err);
+      st = point_response(pb, &m, md, d->x[q], Jm ? mask : 0, &P, Jm ? dP : NULL, err);
       if (st != QRH_OK) return st;
-      r[i] = sw * (P - d->y[q]);
+      r[i] = (P - d->y[q]) * is;
       if (!isfinite(r[i])) return qrhi_error_set(err, QRH_ERR_DOMAIN, "non-finite residual");
       if (Jm) {
         if (all_cols)
-          for (int j = 0; j < c->np; j++) Jm[(size_t)j * c->mtot + i] = sw * dP[j];
+          for (int j = 0; j < c->np; j++) Jm[(size_t)j * c->mtot + i] = dP[j] * is;
         else
           for (int k = 0; k < c->nf; k++)
-            Jm[(size_t)k * c->mtot + i] = sw * dP[c->idx[k]] * dp_du(&c->xf[c->idx[k]], u[k]);
+            Jm[(size_t)k * c->mtot + i] = dP[c->idx[k]] * is * dp_du(&c->xf[c->idx[k]], u[k]);
       }
     }
+  }
+  if (c->pen) {
+    double dq[QRH_MAX_PARAMS * QRHI_STAB_MAXROWS];
+    st = qrhi_stab_penalty_eval(c->pen, &m, r + c->mdata, Jm ? dq : NULL, mask, err);
+    if (st != QRH_OK) return st;
+    if (Jm)
+      for (int a = 0; a < c->pen->nrows; a++) {
+        const int row = c->mdata + a;
+        if (all_cols)
+          for (int j = 0; j < c->np; j++) Jm[(size_t)j * c->mtot + row] = dq[a * QRH_MAX_PARAMS + j];
+        else
+          for (int k = 0; k < c->nf; k++)
+            Jm[(size_t)k * c->mtot + row] =
+                dq[a * QRH_MAX_PARAMS + c->idx[k]] * dp_du(&c->xf[c->idx[k]], u[k]);
+      }
   }
   return QRH_OK;
 }
@@ -155,126 +203,122 @@ static double sumsq(const double *r, int n) {
   return s;
 }
 
+/* ---- the optimizer: MINPACK lmder (cminpack) ----------------------------------------- */
+
+static int lmder_fcn(void *pv, int m, int n, const double *x, double *fvec, double *fjac,
+                     int ldfjac, int iflag) {
+  lm_ctx *c = pv;
+  double p[QRH_MAX_PARAMS];
+  params_of(c, x, p);
+  int ok = 1;
+  for (int k = 0; k < n; k++) ok &= isfinite(x[k]) && isfinite(p[c->idx[k]]);
+  if (iflag == 1 || iflag == 0) {
+    if (ok) ok = residuals(c, p, x, fvec, NULL, 0, NULL) == QRH_OK;
+    double nrm = ok ? sqrt(sumsq(fvec, m)) : 0;
+    if (!ok || !isfinite(nrm)) { /* rejected like an uphill step */
+      double v = 10.0 * (c->last_norm > 0 ? c->last_norm : 1.0) / sqrt((double)m);
+      for (int i = 0; i < m; i++) fvec[i] = v;
+      c->nfail++;
+      return 0;
+    }
+    c->last_norm = nrm;
+    return 0;
+  }
+  /* Jacobian at an accepted point */
+  if (!ok || residuals(c, p, x, c->r, c->Jm, 0, NULL) != QRH_OK) return -1;
+  for (int k = 0; k < n; k++)
+    for (int i = 0; i < m; i++) fjac[(size_t)k * ldfjac + i] = c->Jm[(size_t)k * m + i];
+  return 0;
+}
+
 typedef struct {
-  double cost;
+  double cost, start_cost;
   int iter, conv;
-  char reason[96];
+  char reason[64];
 } lm_out;
 
-/* One LM run from u (in/out). */
-static int lm_run(lm_ctx *c, double *u, lm_out *o, qrh_error *err) {
-  const int m = c->mtot, n = c->nf, mr = m + n;
-  double p[QRH_MAX_PARAMS], un[QRH_MAX_PARAMS], D[QRH_MAX_PARAMS], d[QRH_MAX_PARAMS];
-  params_of(c, u, p);
-  int st = residuals(c, p, u, c->r, c->Jm, 0, err);
-  if (st != QRH_OK) return st;
-  double cost = sumsq(c->r, m), lambda = 1e-3, nu = 2;
-  for (int k = 0; k < n; k++) D[k] = 0;
-  o->iter = 0;
-  o->conv = 0;
-  snprintf(o->reason, sizeof o->reason, "iteration limit");
-  for (int it = 0; it < c->pb->max_iter; it++) {
-    /* Marquardt scaling and the gradient test (cosine between r and the columns) */
-    double rn = sqrt(cost), gmax = 0;
-    for (int k = 0; k < n; k++) {
-      double cn = 0, g = 0;
-      for (int i = 0; i < m; i++) {
-        double v = c->Jm[(size_t)k * m + i];
-        cn += v * v;
-        g += v * c->r[i];
-      }
-      cn = sqrt(cn);
-      if (cn > D[k]) D[k] = cn;
-      if (cn > 0 && rn > 0 && fabs(g) / (cn * rn) > gmax) gmax = fabs(g) / (cn * rn);
-    }
-    if (rn == 0 || gmax <= 1e-9) {
-      o->conv = 1;
-      snprintf(o->reason, sizeof o->reason, "gradient test (cosine %.2g)", gmax);
-      break;
-    }
-    int accepted = 0;
-    double costn = 0, pred = 0, dnorm = 0, unorm = 0;
-    while (!accepted && lambda < 1e30) {
-      /* [J; sqrt(lambda) D] d = [-r; 0], column-major, leading dimension mr */
-      for (int k = 0; k < n; k++) {
-        for (int i = 0; i < m; i++) c->A[(size_t)k * mr + i] = c->Jm[(size_t)k * m + i];
-        for (int q = 0; q < n; q++)
-          c->A[(size_t)k * mr + m + q] = q == k ? sqrt(lambda) * (D[k] > 0 ? D[k] : 1.0) : 0.0;
-      }
-      for (int i = 0; i < m; i++) c->b[i] = -c->r[i];
-      for (int q = 0; q < n; q++) c->b[m + q] = 0;
-      int one = 1, info = 0;
-      dgels_("N", &mr, &n, &one, c->A, &mr, c->b, &mr, c->work, &c->lwork, &info);
-      if (info != 0) {
-        lambda *= nu, nu *= 2;
-        continue;
-      }
-      int ok = 1;
-      for (int k = 0; k < n; k++) {
-        d[k] = c->b[k];
-        un[k] = u[k] + d[k];
-        if (!isfinite(un[k]) || fabs(un[k]) > 700) ok = 0;
-      }
-      /* predicted reduction: |r|^2 - |r + J d|^2 */
-      double lin = 0;
-      for (int i = 0; i < m; i++) {
-        double v = c->r[i];
-        for (int k = 0; k < n; k++) v += c->Jm[(size_t)k * m + i] * d[k];
-        lin += v * v;
-      }
-      pred = cost - lin;
-      double pn[QRH_MAX_PARAMS];
-      if (ok) {
-        params_of(c, un, pn);
-        qrh_error e2;
-        ok = residuals(c, pn, un, c->rt, NULL, 0, &e2) == QRH_OK;
-      }
-      if (ok) {
-        costn = sumsq(c->rt, m);
-        ok = costn < cost;
-      }
-      if (!ok) {
-        lambda *= nu, nu *= 2;
-        continue;
-      }
-      accepted = 1;
-      double rho = pred > 0 ? (cost - costn) / pred : 0;
-      double f = 1.0 - pow(2 * rho - 1, 3);
-      lambda *= f > 1.0 / 3 ? f : 1.0 / 3;
-      if (lambda < 1e-15) lambda = 1e-15;
-      nu = 2;
-      dnorm = unorm = 0;
-      for (int k = 0; k < n; k++) {
-        double s = D[k] > 0 ? D[k] : 1.0;
-        dnorm += s * s * d[k] * d[k];
-        unorm += s * s * u[k] * u[k];
-      }
-    }
-    o->iter = it + 1;
-    if (!accepted) {
-      o->conv = gmax <= 1e-6;
-      snprintf(o->reason, sizeof o->reason, "no downhill step (damping limit, cosine %.2g)", gmax);
-      break;
-    }
-    double red = cost - costn;
-    memcpy(u, un, sizeof(double) * (size_t)n);
-    cost = costn;
-    params_of(c, u, p);
-    st = residuals(c, p, u, c->r, c->Jm, 0, err);
-    if (st != QRH_OK) return st;
-    if (red <= 1e-13 * cost && pred <= 1e-13 * cost) {
-      o->conv = 1;
-      snprintf(o->reason, sizeof o->reason, "relative cost reduction < 1e-13");
-      break;
-    }
-    if (sqrt(dnorm) <= 1e-11 * (sqrt(unorm) + 1e-11)) {
-      o->conv = 1;
-      snprintf(o->reason, sizeof o->reason, "relative step < 1e-11");
-      break;
-    }
+static const char *lmder_info_text(int info) {
+  switch (info) {
+    case 1: return "relative cost reduction <= ftol";
+    case 2: return "relative step <= xtol";
+    case 3: return "relative cost reduction <= ftol and step <= xtol";
+    case 4: return "gradient cosine <= gtol";
+    case 5: return "evaluation limit";
+    case 6: return "ftol too small: no further reduction possible";
+    case 7: return "xtol too small: no further improvement possible";
+    case 8: return "gtol too small: gradient orthogonal to the residuals";
+    default: return info < 0 ? "Jacobian evaluation failed" : "improper input";
   }
-  o->cost = cost;
-  return QRH_OK;
+}
+
+/* One run from u (in/out). */
+static int lm_run(lm_ctx *c, double *u, lm_out *o) {
+  const int m = c->mtot, n = c->nf;
+  double p[QRH_MAX_PARAMS];
+  params_of(c, u, p);
+  if (residuals(c, p, u, c->r, NULL, 0, NULL) != QRH_OK) return -1;
+  o->start_cost = sumsq(c->r, m);
+  if (!isfinite(o->start_cost)) return -1;
+  c->last_norm = sqrt(o->start_cost);
+  double *fvec = malloc(sizeof(double) * (size_t)m), *fjac = malloc(sizeof(double) * (size_t)m * n);
+  double *wa4 = malloc(sizeof(double) * (size_t)m);
+  double diag[QRH_MAX_PARAMS], qtf[QRH_MAX_PARAMS], wa1[QRH_MAX_PARAMS], wa2[QRH_MAX_PARAMS],
+      wa3[QRH_MAX_PARAMS];
+  int ipvt[QRH_MAX_PARAMS], nfev = 0, njev = 0;
+  if (!fvec || !fjac || !wa4) {
+    free(fvec), free(fjac), free(wa4);
+    return -1;
+  }
+  int maxfev = c->pb->max_iter > 0 ? 2 * c->pb->max_iter : 600;
+  int info = lmder(lmder_fcn, c, m, n, u, fvec, fjac, m, 1e-14, 1e-12, 0.0, maxfev, diag, 1,
+                   100.0, 0, &nfev, &njev, ipvt, qtf, wa1, wa2, wa3, wa4);
+  free(fvec), free(fjac), free(wa4);
+  params_of(c, u, p);
+  if (residuals(c, p, u, c->r, NULL, 0, NULL) != QRH_OK) return -1;
+  o->cost = sumsq(c->r, m);
+  o->iter = njev;
+  o->conv = info >= 1 && info <= 4;
+  /* info 6-8: the tolerances cannot be met in floating point; accepted when the
+   * optimality test below holds */
+  if (info >= 6 && info <= 8) o->conv = 1;
+  snprintf(o->reason, sizeof o->reason, "%s", lmder_info_text(info));
+  return isfinite(o->cost) ? 0 : -1;
+}
+
+/* Bound-aware first-order optimality at p (see the file comment); Jm scratch. */
+static double kkt_measure(lm_ctx *c, const double *p) {
+  if (residuals(c, p, NULL, c->r, c->Jm, 1, NULL) != QRH_OK) return HUGE_VAL;
+  double rn = sqrt(sumsq(c->r, c->mtot)), worst = 0, cmax = 0;
+  if (rn == 0) return 0;
+  double cns[QRH_MAX_PARAMS];
+  for (int k = 0; k < c->nf; k++) { /* relative sensitivities |dr/dp_j| max(|p_j|, s_j) */
+    const int j = c->idx[k];
+    const double *col = c->Jm + (size_t)j * c->mtot;
+    double cn = 0;
+    for (int i = 0; i < c->mtot; i++) cn += col[i] * col[i];
+    const xform *t = &c->xf[j];
+    cns[k] = sqrt(cn) * fmax(fabs(p[j]), t->s);
+    if (cns[k] > cmax) cmax = cns[k];
+  }
+  for (int k = 0; k < c->nf; k++) {
+    const int j = c->idx[k];
+    const double *col = c->Jm + (size_t)j * c->mtot;
+    double g = 0, cn = 0;
+    for (int i = 0; i < c->mtot; i++) g += col[i] * c->r[i], cn += col[i] * col[i];
+    cn = sqrt(cn);
+    /* no influence at p (e.g. the exponent of a vanished term) */
+    if (!(cn > 0) || !(cns[k] > 1e-8 * cmax)) continue;
+    /* d cost / d p_j = 2 g: at a lower bound only g < 0 (cost falls into the interval)
+     * violates optimality, at an upper bound only g > 0 */
+    const xform *t = &c->xf[j];
+    const double sc = t->s * (fabs(p[j]) > t->s ? fabs(p[j]) / t->s : 1.0);
+    const int at_lo = isfinite(t->lo) && p[j] - t->lo <= 1e-9 * sc;
+    const int at_hi = isfinite(t->hi) && t->hi - p[j] <= 1e-9 * sc;
+    if ((at_lo && g >= 0) || (at_hi && g <= 0)) continue;
+    double cosv = fabs(g) / (cn * rn);
+    if (cosv > worst) worst = cosv;
+  }
+  return worst;
 }
 
 /* Initial slope of a curve: least squares through the origin over the smallest strains. */
@@ -282,7 +326,6 @@ static double data_slope(const qrh_fit_data *d) {
   if (!d) return 0;
   double sx = 0, sy = 0;
   int k = d->n / 4 > 3 ? d->n / 4 : 3;
-  /* the k points of smallest |strain| (simple selection, n is small) */
   int used[4096] = {0};
   if (d->n > 4096) return 0;
   for (int t = 0; t < k && t < d->n; t++) {
@@ -300,7 +343,46 @@ static double data_slope(const qrh_fit_data *d) {
   return sx > 0 ? sy / sx : 0;
 }
 
-static int is_stress_unit(const char *u) { return u && strstr(u, "Pa") != NULL; }
+/* Modulus scale of the data: the largest |initial slope| (shear modulus-like), or the
+ * largest |stress| / strain when the slopes vanish. */
+static double data_modulus(const qrh_fit_problem *pb) {
+  double S = 0;
+  for (int md = 0; md < QRH_FIT_NMODES; md++) {
+    const qrh_fit_data *d = pb->data[md];
+    if (!d) continue;
+    double s = fabs(data_slope(d)) / (md == QRH_FIT_SHEAR ? 1.0 : 3.0);
+    if (isfinite(s) && s > S) S = s;
+  }
+  if (!(S > 0) || !isfinite(S)) {
+    for (int md = 0; md < QRH_FIT_NMODES; md++) {
+      const qrh_fit_data *d = pb->data[md];
+      for (int i = 0; d && i < d->n; i++) {
+        double e = fabs(md == QRH_FIT_SHEAR ? d->x[i] : d->x[i] - 1.0);
+        if (e > 0 && fabs(d->y[i]) / e > S) S = fabs(d->y[i]) / e;
+      }
+    }
+  }
+  return S > 0 && isfinite(S) ? S : 1.0;
+}
+
+/* Residual divisors of the objective. */
+static void objective_scales(const qrh_fit_problem *pb, double sdiv[QRH_FIT_NMODES]) {
+  for (int md = 0; md < QRH_FIT_NMODES; md++) {
+    sdiv[md] = 0;
+    const qrh_fit_data *d = pb->data[md];
+    if (!d) continue;
+    double D = 1.0;
+    if (pb->objective == QRH_FIT_BALANCED) {
+      double mean = 0, sst = 0, s2 = 0;
+      for (int i = 0; i < d->n; i++) mean += d->y[i];
+      mean /= d->n;
+      for (int i = 0; i < d->n; i++) sst += (d->y[i] - mean) * (d->y[i] - mean), s2 += d->y[i] * d->y[i];
+      /* no spread (all stresses equal): the mode's mean square instead (R^2 undefined) */
+      D = sst > 1e-28 * s2 ? sst : s2 > 0 ? s2 : 1.0;
+    }
+    sdiv[md] = sqrt(D / pb->weight[md]);
+  }
+}
 
 int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) {
   if (!pb || !pb->type || !res) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: NULL argument");
@@ -311,11 +393,14 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
                           "model %s has no complex-step instance: qrh_fit_run needs it for the "
                           "exact Jacobian",
                           T->name);
+  if (pb->objective != QRH_FIT_BALANCED && pb->objective != QRH_FIT_SSE)
+    return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: unknown objective %d", pb->objective);
   lm_ctx c;
   memset(&c, 0, sizeof c);
   c.pb = pb;
   c.np = qrh_model_nparam(T);
   res->np = c.np;
+  res->objective = pb->objective;
   if (c.np > (int)(8 * sizeof(unsigned long)) || c.np > QRH_MAX_PARAMS)
     return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: too many parameters (%d)", c.np);
   for (int md = 0; md < QRH_FIT_NMODES; md++)
@@ -325,10 +410,14 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
       if (!(pb->weight[md] > 0) || !isfinite(pb->weight[md]))
         return qrhi_error_set(err, QRH_ERR_ARG, "weight of %s = %g must be finite and > 0",
                              qrh_fit_mode_name(md), pb->weight[md]);
-      c.mtot += pb->data[md]->n;
+      c.mdata += pb->data[md]->n;
       res->npts[md] = pb->data[md]->n;
     }
-  if (c.mtot == 0) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: no data (give at least one mode)");
+  if (c.mdata == 0) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: no data (give at least one mode)");
+  objective_scales(pb, c.sdiv);
+  memcpy(res->scale, c.sdiv, sizeof c.sdiv);
+  c.S = data_modulus(pb);
+  c.mtot = c.mdata;
   int nst = pb->nstarts < 1 ? 1 : pb->nstarts > QRH_FIT_MAX_STARTS ? QRH_FIT_MAX_STARTS : pb->nstarts;
 
   /* base point: example values, caller's starts, fixed values */
@@ -343,16 +432,17 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
   }
   {
     qrh_material mb;
-    int st = make_material(pb, base, &mb, err);
+    int st = qrhi_fit_material(pb, base, &mb, err);
     if (st != QRH_OK) return st;
   }
 
-  /* modulus scale from the data's initial slopes vs the model's small-strain moduli */
+  /* modulus scale of the starts from the data's initial slopes vs the model's
+   * small-strain moduli */
   double scale = 1.0;
   {
     qrh_material mb;
     double G0 = 0, E0 = 0;
-    make_material(pb, base, &mb, NULL);
+    qrhi_fit_material(pb, base, &mb, NULL);
     if (qrh_fit_small_strain(&mb, &G0, &E0, NULL) == QRH_OK) {
       double cs = 0, cu = 0, su = 0;
       int nu_ = 0;
@@ -363,7 +453,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
       if (cs > 0 && cu > 0) scale = sqrt(cs * cu);
       else if (cs > 0) scale = cs;
       else if (cu > 0) scale = cu;
-      if (!(scale > 1e-8 && scale < 1e8)) scale = 1.0;
+      if (!(scale > 1e-12 && scale < 1e12)) scale = 1.0;
     }
   }
 
@@ -380,7 +470,7 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
       q[j] = base[j];
       if (c.state[j] != QRH_FIT_FREE || pb->has_start[j]) continue;
       double v = base[j];
-      if (is_stress_unit(pi->unit)) v *= mod_f[s] > 0 ? scale * mod_f[s] : 1.0;
+      if (qrhi_fit_is_stress_unit(pi->unit)) v *= mod_f[s] > 0 ? scale * mod_f[s] : 1.0;
       else {
         v *= shape_f[s];
         if (flip[s] && (pi->flags & QRH_PARAM_NONZERO)) v = -v;
@@ -388,45 +478,60 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
       if (qrh_param_check(pi, v, NULL) == QRH_OK) q[j] = v;
     }
     qrh_material mt;
-    if (make_material(pb, q, &mt, NULL) != QRH_OK) continue;
+    if (qrhi_fit_material(pb, q, &mt, NULL) != QRH_OK) continue;
     int dup = 0;
     for (int t = 0; t < ns && !dup; t++) dup = memcmp(starts[t], q, sizeof(double) * (size_t)c.np) == 0;
     if (!dup) ns++;
   }
   if (ns == 0) return qrhi_error_set(err, QRH_ERR_NOCONV, "no admissible starting point");
 
-  c.r = malloc(sizeof(double) * (size_t)c.mtot);
-  c.rt = malloc(sizeof(double) * (size_t)c.mtot);
-  c.Jm = malloc(sizeof(double) * (size_t)c.mtot * (size_t)c.np);
-  c.A = malloc(sizeof(double) * (size_t)(c.mtot + c.np) * (size_t)c.np);
-  c.b = malloc(sizeof(double) * (size_t)(c.mtot + c.np));
   int st = QRH_OK;
-  if (!c.r || !c.rt || !c.Jm || !c.A || !c.b) {
+  qrhi_stab_penalty pen;
+  if (pb->stab_on) {
+    st = qrhi_stab_penalty_init(&pen, pb, c.S, err);
+    if (st != QRH_OK) return st;
+    c.mtot = c.mdata + pen.nrows;
+  }
+  c.r = malloc(sizeof(double) * (size_t)c.mtot);
+  c.Jm = malloc(sizeof(double) * (size_t)c.mtot * (size_t)c.np);
+  if (!c.r || !c.Jm) {
     st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
     goto out;
   }
 
   /* drop parameters without influence: Jacobian column (relative sensitivity p dP/dp)
-   * negligible at every start */
+   * negligible at every start (data rows only) */
   {
-    int negl[QRH_MAX_PARAMS], nvalid = 0;
+    int negl[QRH_MAX_PARAMS], nvalid = 0, mt = c.mtot;
+    c.mtot = c.mdata;
     for (int j = 0; j < c.np; j++) negl[j] = 1;
     for (int s = 0; s < ns; s++) {
       if (residuals(&c, starts[s], NULL, c.r, c.Jm, 1, NULL) != QRH_OK) continue;
+      if (!isfinite(sumsq(c.r, c.mdata))) continue;
       nvalid++;
       double cn[QRH_MAX_PARAMS], mx = 0;
       for (int j = 0; j < c.np; j++) {
         double v = 0;
-        for (int i = 0; i < c.mtot; i++) v += c.Jm[(size_t)j * c.mtot + i] * c.Jm[(size_t)j * c.mtot + i];
-        cn[j] = sqrt(v) * (fabs(starts[s][j]) > 0 ? fabs(starts[s][j]) : 1.0);
+        for (int i = 0; i < c.mdata; i++) v += c.Jm[(size_t)j * c.mdata + i] * c.Jm[(size_t)j * c.mdata + i];
+        const double sc = fabs(starts[s][j]) > 0 ? fabs(starts[s][j]) : 1.0;
+        cn[j] = sqrt(v) * sc;
         if (c.state[j] == QRH_FIT_FREE && cn[j] > mx) mx = cn[j];
       }
       for (int j = 0; j < c.np; j++)
         if (!(cn[j] <= 1e-10 * mx)) negl[j] = 0;
     }
+    c.mtot = mt;
     if (nvalid == 0) {
-      st = qrhi_error_set(err, QRH_ERR_NOCONV, "model %s cannot be evaluated at any starting point",
-                         T->name);
+      char sv[160] = "";
+      for (int j = 0; j < c.np; j++)
+        if (pb->has_start[j]) {
+          size_t l = strlen(sv);
+          snprintf(sv + l, sizeof sv - l, " %s=%g", qrh_model_param(T, j)->name, pb->start[j]);
+        }
+      st = qrhi_error_set(err, QRH_ERR_NOCONV,
+                          "model %s: the objective is not finite (or the model cannot be "
+                          "evaluated) at any starting point%s%s",
+                          T->name, sv[0] ? "; starts given:" : "", sv);
       goto out;
     }
     for (int j = 0; j < c.np; j++)
@@ -439,72 +544,131 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
     if (c.state[j] == QRH_FIT_FREE) c.idx[c.nf++] = j;
   res->nfree = c.nf;
   memcpy(res->state, c.state, sizeof c.state);
-  {
-    int mr = c.mtot + c.nf, n = c.nf > 0 ? c.nf : 1, one = 1, info = 0, lw = -1;
-    double wq = 0;
-    dgels_("N", &mr, &n, &one, c.A, &mr, c.b, &mr, &wq, &lw, &info);
-    c.lwork = info == 0 && wq > 1 ? (int)wq : mr * n + 64;
-    c.work = malloc(sizeof(double) * (size_t)c.lwork);
-    if (!c.work) {
-      st = qrhi_error_set(err, QRH_ERR_ARG, "out of memory");
-      goto out;
-    }
-  }
 
-  res->cost = HUGE_VAL;
-  res->best_start = -1;
-  res->nstarts = ns;
+  /* stability constraint: penalty rounds (the first without the penalty) */
+  const int rounds = pb->stab_on ? QRHI_STAB_ROUNDS : 1;
+  double best_u[QRH_FIT_MAX_STARTS][QRH_MAX_PARAMS];
+  int alive[QRH_FIT_MAX_STARTS];
   for (int s = 0; s < ns; s++) {
-    double u[QRH_MAX_PARAMS], p0[QRH_MAX_PARAMS];
+    alive[s] = 1;
+    double p0[QRH_MAX_PARAMS];
     memcpy(p0, starts[s], sizeof p0);
     for (int k = 0; k < c.nf; k++) {
       int j = c.idx[k];
-      make_xform(qrh_model_param(T, j), &p0[j], &c.xf[j]);
-      u[k] = to_u(&c.xf[j], p0[j]);
+      make_xform(qrh_model_param(T, j), c.S, &p0[j], &c.xf[j]);
+      best_u[s][k] = to_u(&c.xf[j], p0[j]);
     }
-    res->start_cost[s] = HUGE_VAL;
-    lm_out o;
-    double pf[QRH_MAX_PARAMS];
-    if (c.nf == 0) {
-      if (residuals(&c, p0, u, c.r, NULL, 0, NULL) != QRH_OK) continue;
-      o.cost = sumsq(c.r, c.mtot), o.iter = 0, o.conv = 1;
-      snprintf(o.reason, sizeof o.reason, "no free parameters");
-    } else if (lm_run(&c, u, &o, NULL) != QRH_OK) {
-      continue;
+  }
+  res->cost = HUGE_VAL;
+  res->best_start = -1;
+  res->nstarts = ns;
+  res->unconstrained_cost = HUGE_VAL;
+  for (int round = 0; round < rounds; round++) {
+    if (pb->stab_on) {
+      c.pen = round == 0 ? NULL : &pen;
+      c.mtot = round == 0 ? c.mdata : c.mdata + pen.nrows;
+      if (round > 0) pen.rho = QRHI_STAB_RHO0 * pow(QRHI_STAB_RHO_STEP, round - 1);
     }
-    params_of(&c, u, pf);
-    res->start_cost[s] = o.cost;
-    res->start_iter[s] = o.iter;
-    res->start_conv[s] = o.conv;
-    res->total_iterations += o.iter;
-    /* lowest cost; a converged run wins a tie (relative 1e-10) */
-    int tie = res->best_start >= 0 && fabs(o.cost - res->cost) <= 1e-10 * res->cost;
-    int better = res->best_start < 0 || (tie ? o.conv && !res->converged : o.cost < res->cost);
-    if (better) {
-      res->cost = o.cost;
-      res->converged = o.conv;
-      res->iterations = o.iter;
-      res->best_start = s;
-      memcpy(res->p, pf, sizeof pf);
-      snprintf(res->reason, sizeof res->reason, "%s", o.reason);
+    res->cost = HUGE_VAL;
+    res->best_start = -1;
+    for (int s = 0; s < ns; s++) {
+      res->start_cost[s] = HUGE_VAL;
+      if (!alive[s]) continue;
+      double u[QRH_MAX_PARAMS], pf[QRH_MAX_PARAMS];
+      memcpy(u, best_u[s], sizeof u);
+      /* the transforms of this start (make_xform depends on the start's signs) */
+      {
+        double p0[QRH_MAX_PARAMS];
+        memcpy(p0, starts[s], sizeof p0);
+        for (int k = 0; k < c.nf; k++) make_xform(qrh_model_param(T, c.idx[k]), c.S, &p0[c.idx[k]], &c.xf[c.idx[k]]);
+      }
+      lm_out o;
+      memset(&o, 0, sizeof o);
+      if (c.nf == 0) {
+        params_of(&c, u, pf);
+        if (residuals(&c, pf, u, c.r, NULL, 0, NULL) != QRH_OK) { alive[s] = 0; continue; }
+        o.cost = o.start_cost = sumsq(c.r, c.mtot), o.iter = 0, o.conv = 1;
+        snprintf(o.reason, sizeof o.reason, "no free parameters");
+      } else if (lm_run(&c, u, &o) != 0) {
+        alive[s] = 0;
+        continue;
+      }
+      memcpy(best_u[s], u, sizeof u);
+      params_of(&c, u, pf);
+      res->start_cost[s] = o.cost;
+      res->start_iter[s] = o.iter;
+      res->total_iterations += o.iter;
+      double kkt = c.nf ? kkt_measure(&c, pf) : 0;
+      /* did not reduce the cost (and was not stationary at the start) or not stationary */
+      int conv = o.conv && isfinite(o.cost) && o.cost <= o.start_cost * (1 + 1e-12) &&
+                 kkt <= FIT_KKT_TOL;
+      res->start_conv[s] = conv;
+      int tie = res->best_start >= 0 && fabs(o.cost - res->cost) <= 1e-10 * res->cost;
+      int better = res->best_start < 0 || (tie ? conv && !res->converged : o.cost < res->cost);
+      if (better) {
+        res->cost = o.cost;
+        res->start_value = o.start_cost;
+        res->kkt = kkt;
+        res->converged = conv;
+        res->iterations = o.iter;
+        res->best_start = s;
+        memcpy(res->p, pf, sizeof pf);
+        if (conv) snprintf(res->reason, sizeof res->reason, "%s", o.reason);
+        else if (!o.conv) snprintf(res->reason, sizeof res->reason, "%s", o.reason);
+        else if (!(o.cost <= o.start_cost * (1 + 1e-12)))
+          snprintf(res->reason, sizeof res->reason, "%s, but the cost did not decrease", o.reason);
+        else
+          snprintf(res->reason, sizeof res->reason,
+                   "%s, but not stationary (gradient cosine %.2g > %g)", o.reason, kkt, FIT_KKT_TOL);
+      }
+    }
+    if (res->best_start < 0) break;
+    if (round == 0) res->unconstrained_cost = res->cost;
+    if (pb->stab_on) {
+      qrh_material mb;
+      double qmin = -HUGE_VAL;
+      if (qrhi_fit_material(pb, res->p, &mb, NULL) == QRH_OK)
+        qrhi_stab_penalty_min(&pen, &mb, &qmin);
+      res->stab_min_eig = qmin;
+      res->stab_rounds = round;
+      if (qmin >= 0) break; /* the constraint holds */
     }
   }
   if (res->best_start < 0) {
-    st = qrhi_error_set(err, QRH_ERR_NOCONV, "model %s: every start failed to evaluate", T->name);
+    st = qrhi_error_set(err, QRH_ERR_NOCONV,
+                        "model %s: every start failed (objective not finite or the model could "
+                        "not be evaluated)",
+                        T->name);
     goto out;
   }
+  if (pb->stab_on && !(res->stab_min_eig >= 0)) {
+    res->converged = 0;
+    snprintf(res->reason, sizeof res->reason,
+             "stability constraint not met after %d penalty rounds (smallest acoustic-tensor "
+             "eigenvalue %.3g)",
+             res->stab_rounds, res->stab_min_eig);
+  }
+  /* scores and the linearized uncertainty (data rows only) */
   {
     qrh_material mb;
-    st = make_material(pb, res->p, &mb, err);
+    st = qrhi_fit_material(pb, res->p, &mb, err);
     for (int md = 0; st == QRH_OK && md < QRH_FIT_NMODES; md++)
-      if (pb->data[md]) st = qrh_fit_score(&mb, pb->data[md], &res->r2[md], &res->rmse[md], err);
+      if (pb->data[md]) {
+        if (pb->shear_average && md == QRH_FIT_SHEAR)
+          st = qrhi_fit_score_average(&mb, pb->data[md], &res->r2[md], &res->rmse[md], err);
+        else
+          st = qrh_fit_score(&mb, pb->data[md], &res->r2[md], &res->rmse[md], err);
+      }
+    if (st == QRH_OK) {
+      c.pen = NULL;
+      c.mtot = c.mdata;
+      if (residuals(&c, res->p, NULL, c.r, c.Jm, 1, NULL) == QRH_OK)
+        qrhi_fit_uncertainty(c.Jm, c.mdata, c.np, c.state, sumsq(c.r, c.mdata), res);
+    }
   }
 out:
+  if (pb->stab_on) qrhi_stab_penalty_free(&pen);
   free(c.r);
-  free(c.rt);
   free(c.Jm);
-  free(c.A);
-  free(c.b);
-  free(c.work);
   return st;
 }

@@ -1,0 +1,4 @@
+# fit.mk - the fitter's optimizer: MINPACK's lmder from cminpack (Debian libcminpack-dev;
+# chosen over the former hand-written Levenberg-Marquardt, docs/CALIBRATION.md).
+DEB_PACKAGES += libcminpack-dev
+LDLIBS += -lcminpack

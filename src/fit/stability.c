@@ -1,0 +1,509 @@
+/* stability.c - material stability of a parameter set (THEORY.md section 10): strong
+ * ellipticity (acoustic tensor), positive definiteness of sym(DDSDDE) and Drucker's
+ * condition along test paths (qrh_stability_report), and the penalty rows of the fit's
+ * stability constraint (qrhi_stab_penalty_*).
+ *
+ * First elasticity tensor from the library's tangents: P = F S, dP = dF S + F dS and
+ * dS = L : dE with dE = sym(F^T dF), so A_iJkL = delta_ik S_JL + F_iI L_IJKL F_kK.
+ * Acoustic tensor Q(N)_ik = A_iJkL N_J N_L (reference form; the sign of its smallest
+ * eigenvalue over unit N equals that of the spatial form). The minimum over N and unit a
+ * of a.Q(N).a is found from 141 sampled directions N (the 13 axis, face- and
+ * body-diagonal directions and 128 Fibonacci points of the hemisphere) with the closed-
+ * form smallest eigenvalue of a 3x3 symmetric matrix, then refined from the best samples
+ * by alternating minimization (N fixed: a = the eigenvector of Q(N); a fixed: N = the
+ * eigenvector of B(a)_JL = A_iJkL a_i a_k), which never increases the value. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#include "fit_internal.h"
+
+extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
+                   double *w, double *work, const int *lwork, int *info);
+
+static const int vidx[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+
+static void assemble_A(const double F[9], const double S6[6], const double L36[36], double A[81]) {
+  /* FL[i][J][K][L] = F_iI L_IJKL, then A = delta S + FL F */
+  double FL[81];
+  for (int i = 0; i < 3; i++)
+    for (int J = 0; J < 3; J++)
+      for (int K = 0; K < 3; K++)
+        for (int L = 0; L < 3; L++) {
+          double s = 0;
+          for (int I = 0; I < 3; I++) s += F[3 * i + I] * L36[6 * vidx[I][J] + vidx[K][L]];
+          FL[27 * i + 9 * J + 3 * K + L] = s;
+        }
+  for (int i = 0; i < 3; i++)
+    for (int J = 0; J < 3; J++)
+      for (int k = 0; k < 3; k++)
+        for (int L = 0; L < 3; L++) {
+          double s = i == k ? S6[vidx[J][L]] : 0.0;
+          for (int K = 0; K < 3; K++) s += FL[27 * i + 9 * J + 3 * K + L] * F[3 * k + K];
+          A[27 * i + 9 * J + 3 * k + L] = s;
+        }
+}
+
+int qrh_first_elasticity(const qrh_material *m, const double F[9], double P[9], double A[81],
+                         qrh_error *err) {
+  if (!A) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_first_elasticity: NULL output");
+  qrh_point pt;
+  int st = qrh_eval(m, F, QRH_WANT_MATERIAL, &pt, err);
+  if (st != QRH_OK) {
+    memset(A, 0, 81 * sizeof(double));
+    if (P) memset(P, 0, 9 * sizeof(double));
+    return st;
+  }
+  assemble_A(F, pt.pk2, pt.material, A);
+  if (P)
+    for (int i = 0; i < 3; i++)
+      for (int J = 0; J < 3; J++) {
+        double s = 0;
+        for (int K = 0; K < 3; K++) s += F[3 * i + K] * pt.pk2[vidx[K][J]];
+        P[3 * i + J] = s;
+      }
+  return QRH_OK;
+}
+
+/* Q(N) = A_iJkL N_J N_L (symmetric for a hyperelastic A; symmetrized against round-off). */
+static void acoustic(const double A[81], const double N[3], double Q[9]) {
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) {
+      double s = 0;
+      for (int J = 0; J < 3; J++)
+        for (int L = 0; L < 3; L++) s += A[27 * i + 9 * J + 3 * k + L] * N[J] * N[L];
+      Q[3 * i + k] = s;
+    }
+  for (int i = 0; i < 3; i++)
+    for (int k = i + 1; k < 3; k++) Q[3 * i + k] = Q[3 * k + i] = 0.5 * (Q[3 * i + k] + Q[3 * k + i]);
+}
+static void dual_acoustic(const double A[81], const double a[3], double B[9]) {
+  for (int J = 0; J < 3; J++)
+    for (int L = 0; L < 3; L++) {
+      double s = 0;
+      for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) s += A[27 * i + 9 * J + 3 * k + L] * a[i] * a[k];
+      B[3 * J + L] = s;
+    }
+  for (int J = 0; J < 3; J++)
+    for (int L = J + 1; L < 3; L++) B[3 * J + L] = B[3 * L + J] = 0.5 * (B[3 * J + L] + B[3 * L + J]);
+}
+
+/* Smallest eigenvalue of a symmetric 3x3 matrix (trigonometric closed form). */
+static double min_eig3(const double a[9]) {
+  const double p1 = a[1] * a[1] + a[2] * a[2] + a[5] * a[5];
+  const double q = (a[0] + a[4] + a[8]) / 3.0;
+  const double b0 = a[0] - q, b4 = a[4] - q, b8 = a[8] - q;
+  const double p2 = b0 * b0 + b4 * b4 + b8 * b8 + 2 * p1;
+  if (p2 <= 0) return q;
+  const double p = sqrt(p2 / 6.0), ip = 1.0 / p;
+  const double c0 = b0 * ip, c4 = b4 * ip, c8 = b8 * ip, c1 = a[1] * ip, c2 = a[2] * ip, c5 = a[5] * ip;
+  double r = 0.5 * (c0 * (c4 * c8 - c5 * c5) - c1 * (c1 * c8 - c5 * c2) + c2 * (c1 * c5 - c4 * c2));
+  if (r < -1) r = -1;
+  if (r > 1) r = 1;
+  const double phi = acos(r) / 3.0;
+  return q + 2 * p * cos(phi + 2.0943951023931957);
+}
+/* Smallest eigenpair (LAPACK dsyev). */
+static double min_eigvec3(const double a[9], double v[3]) {
+  double w[3], z[9], work[16];
+  memcpy(z, a, sizeof z);
+  int n = 3, lw = 16, info = 0;
+  dsyev_("V", "U", &n, z, &n, w, work, &lw, &info);
+  if (info != 0) return min_eig3(a);
+  for (int k = 0; k < 3; k++) v[k] = z[k]; /* column 0 (column-major) */
+  return w[0];
+}
+
+#define NDIR 141
+static double dirs[NDIR][3];
+static int dirs_ready; /* written once; benign race: every writer stores the same values */
+static void init_dirs(void) {
+  if (dirs_ready) return;
+  static const double s2 = 0.70710678118654752, s3 = 0.57735026918962576;
+  const double fixed[13][3] = {{1, 0, 0},   {0, 1, 0},   {0, 0, 1},   {s2, s2, 0},  {s2, -s2, 0},
+                               {s2, 0, s2}, {s2, 0, -s2}, {0, s2, s2}, {0, s2, -s2}, {s3, s3, s3},
+                               {s3, s3, -s3}, {s3, -s3, s3}, {-s3, s3, s3}};
+  double d[NDIR][3];
+  for (int k = 0; k < 13; k++) memcpy(d[k], fixed[k], sizeof d[k]);
+  const int nf = NDIR - 13;
+  for (int k = 0; k < nf; k++) { /* Fibonacci points on the upper hemisphere */
+    double z = (k + 0.5) / nf, r = sqrt(1 - z * z), t = 2.399963229728653 * k;
+    d[13 + k][0] = r * cos(t), d[13 + k][1] = r * sin(t), d[13 + k][2] = z;
+  }
+  memcpy(dirs, d, sizeof d);
+  dirs_ready = 1;
+}
+
+/* min over unit N, a of a.Q(N).a for A; the minimizing pair into N, a. */
+static double ellipticity_of(const double A[81], double Nout[3], double aout[3]) {
+  init_dirs();
+  double best[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
+  int bi[3] = {0, 0, 0};
+  for (int k = 0; k < NDIR; k++) {
+    double Q[9];
+    acoustic(A, dirs[k], Q);
+    double e = min_eig3(Q);
+    if (e < best[2]) {
+      int pos = e < best[0] ? 0 : e < best[1] ? 1 : 2;
+      for (int t = 2; t > pos; t--) best[t] = best[t - 1], bi[t] = bi[t - 1];
+      best[pos] = e, bi[pos] = k;
+    }
+  }
+  double qmin = HUGE_VAL, Nb[3] = {1, 0, 0}, ab[3] = {1, 0, 0};
+  for (int s = 0; s < 3; s++) {
+    double N[3] = {dirs[bi[s]][0], dirs[bi[s]][1], dirs[bi[s]][2]}, a[3], Q[9], B[9];
+    acoustic(A, N, Q);
+    double q = min_eigvec3(Q, a);
+    for (int it = 0; it < 30; it++) {
+      dual_acoustic(A, a, B);
+      double qn = min_eigvec3(B, N);
+      acoustic(A, N, Q);
+      qn = min_eigvec3(Q, a);
+      if (!(qn < q - 1e-14 * (fabs(q) + 1e-300))) {
+        if (qn < q) q = qn;
+        break;
+      }
+      q = qn;
+    }
+    if (q < qmin) qmin = q, memcpy(Nb, N, sizeof Nb), memcpy(ab, a, sizeof ab);
+  }
+  if (Nout) memcpy(Nout, Nb, sizeof Nb);
+  if (aout) memcpy(aout, ab, sizeof ab);
+  return qmin;
+}
+
+int qrh_ellipticity(const qrh_material *m, const double F[9], double *q, double N[3],
+                    double a[3], qrh_error *err) {
+  if (!q) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_ellipticity: NULL output");
+  double A[81];
+  int st = qrh_first_elasticity(m, F, NULL, A, err);
+  if (st != QRH_OK) {
+    *q = 0;
+    return st;
+  }
+  *q = ellipticity_of(A, N, a);
+  return QRH_OK;
+}
+
+/* ---- paths -------------------------------------------------------------------------- */
+
+static const char *const path_names[QRH_STAB_NPATHS] = {
+    "uniaxial-1", "uniaxial-2", "uniaxial-3", "uniaxial-off-axis", "equibiaxial-12",
+    "equibiaxial-23", "planar-12", "planar-32", "shear-e1(x)e2", "shear-e2(x)e1",
+    "shear-e1(x)e3", "shear-e3(x)e1", "shear-e2(x)e3", "shear-e3(x)e2", "volumetric"};
+
+const char *qrh_stab_path_name(int path) {
+  return path >= 0 && path < QRH_STAB_NPATHS ? path_names[path] : NULL;
+}
+int qrh_stab_path_is_shear(int path) {
+  return path >= QRH_STAB_SHEAR_12 && path <= QRH_STAB_SHEAR_32;
+}
+static const int shear_ij[6][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}, {1, 2}, {2, 1}};
+
+void qrh_stab_path_F(int path, double x, double F[9]) {
+  memset(F, 0, 9 * sizeof(double));
+  F[0] = F[4] = F[8] = 1;
+  const double li = 1.0 / sqrt(x);
+  switch (path) {
+    case QRH_STAB_UNIAXIAL_1: F[0] = x, F[4] = F[8] = li; break;
+    case QRH_STAB_UNIAXIAL_2: F[4] = x, F[0] = F[8] = li; break;
+    case QRH_STAB_UNIAXIAL_3: F[8] = x, F[0] = F[4] = li; break;
+    case QRH_STAB_UNIAXIAL_OFF: { /* n = (e1 + e2)/sqrt 2 */
+      const double a = 0.5 * (x + li), b = 0.5 * (x - li);
+      F[0] = F[4] = a, F[1] = F[3] = b, F[8] = li;
+      break;
+    }
+    case QRH_STAB_EQUIBIAXIAL_12: F[0] = F[4] = x, F[8] = 1.0 / (x * x); break;
+    case QRH_STAB_EQUIBIAXIAL_23: F[4] = F[8] = x, F[0] = 1.0 / (x * x); break;
+    case QRH_STAB_PLANAR_12: F[0] = x, F[8] = 1.0 / x; break;
+    case QRH_STAB_PLANAR_32: F[8] = x, F[0] = 1.0 / x; break;
+    case QRH_STAB_VOLUMETRIC: F[0] = F[4] = F[8] = x; break;
+    default:
+      if (qrh_stab_path_is_shear(path)) {
+        const int *ij = shear_ij[path - QRH_STAB_SHEAR_12];
+        F[3 * ij[0] + ij[1]] = x;
+      }
+  }
+}
+
+/* Stress-free lateral conditions of a path: the bc of qrh_mixed_newton, or 0 when the
+ * path is kinematic. */
+static int path_bc(int path, qrh_mixed_bc *bc) {
+  memset(bc, 0, sizeof *bc);
+  bc->convention = QRH_MIXED_UPPER;
+  bc->maxit = 40;
+  unsigned freeF = 0, s = 0;
+  switch (path) {
+    case QRH_STAB_UNIAXIAL_1: freeF = QRH_MIXED_FBIT(1, 1) | QRH_MIXED_FBIT(2, 2); s = 2u | 4u; break;
+    case QRH_STAB_UNIAXIAL_2: freeF = QRH_MIXED_FBIT(0, 0) | QRH_MIXED_FBIT(2, 2); s = 1u | 4u; break;
+    case QRH_STAB_UNIAXIAL_3: freeF = QRH_MIXED_FBIT(0, 0) | QRH_MIXED_FBIT(1, 1); s = 1u | 2u; break;
+    case QRH_STAB_EQUIBIAXIAL_12:
+    case QRH_STAB_PLANAR_12: freeF = QRH_MIXED_FBIT(2, 2); s = 4u; break;
+    case QRH_STAB_EQUIBIAXIAL_23:
+    case QRH_STAB_PLANAR_32: freeF = QRH_MIXED_FBIT(0, 0); s = 1u; break;
+    default: return 0;
+  }
+  bc->f_fixed = QRH_MIXED_FALL & ~freeF;
+  bc->s_fixed = s;
+  return 1;
+}
+
+/* The three criteria at one solved state F (with its point pt, DDSDDE included) and the
+ * path increment dF (for Drucker). */
+static int criteria(const qrh_material *m, const double F[9], const double dF[9], double v[3],
+                    qrh_error *err) {
+  qrh_point pt;
+  int st = qrh_eval(m, F, QRH_WANT_DDSDDE | QRH_WANT_MATERIAL, &pt, err);
+  if (st != QRH_OK) return st;
+  double A[81];
+  assemble_A(F, pt.pk2, pt.material, A);
+  v[QRH_STAB_ELL] = ellipticity_of(A, NULL, NULL);
+  /* sym(DDSDDE) in Mandel form (engineering-shear columns: scale rows and columns of the
+   * shear block by sqrt 2 / ... the eigenvalues of the tensor map on symmetric tensors) */
+  double M[36];
+  for (int I = 0; I < 6; I++)
+    for (int K = 0; K < 6; K++) {
+      const double f = (I >= 3 ? 1.4142135623730951 : 1.0) * (K >= 3 ? 1.4142135623730951 : 1.0) * 0.5;
+      M[6 * I + K] = f * (pt.ddsdde[6 * I + K] + pt.ddsdde[6 * K + I]);
+    }
+  double w[6], work[64];
+  int n = 6, lw = 64, info = 0;
+  dsyev_("N", "U", &n, M, &n, w, work, &lw, &info);
+  if (info != 0) return qrhi_error_set(err, QRH_ERR_LAPACK, "dsyev failed (%d)", info);
+  v[QRH_STAB_SYM] = w[0];
+  /* Drucker: d sigma : D for L = dF F^-1 (qrhyper.h: d sigma = DDSDDE : D + W sigma -
+   * sigma W - sigma tr D), normalized by |D|^2 */
+  double Fi[9], Lg[9];
+  {
+    const double *a = F;
+    double c[9] = {a[4] * a[8] - a[5] * a[7], a[2] * a[7] - a[1] * a[8], a[1] * a[5] - a[2] * a[4],
+                   a[5] * a[6] - a[3] * a[8], a[0] * a[8] - a[2] * a[6], a[2] * a[3] - a[0] * a[5],
+                   a[3] * a[7] - a[4] * a[6], a[1] * a[6] - a[0] * a[7], a[0] * a[4] - a[1] * a[3]};
+    double det = a[0] * c[0] + a[1] * c[3] + a[2] * c[6];
+    for (int k = 0; k < 9; k++) Fi[k] = c[k] / det;
+  }
+  qrhi_mat3_mul(dF, Fi, Lg);
+  double D[9], W[9], Dv[6], sg[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) D[3 * i + j] = 0.5 * (Lg[3 * i + j] + Lg[3 * j + i]), W[3 * i + j] = 0.5 * (Lg[3 * i + j] - Lg[3 * j + i]);
+  static const int ri[6] = QRH_VOIGT_ROW_INIT, ci[6] = QRH_VOIGT_COL_INIT;
+  for (int K = 0; K < 6; K++) Dv[K] = (K < 3 ? 1.0 : 2.0) * D[3 * ri[K] + ci[K]];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) sg[3 * i + j] = pt.cauchy[vidx[i][j]];
+  const double trD = D[0] + D[4] + D[8];
+  double work_sum = 0, dd = 0;
+  for (int I = 0; I < 6; I++) {
+    const int i = ri[I], j = ci[I];
+    double ds = 0;
+    for (int K = 0; K < 6; K++) ds += pt.ddsdde[6 * I + K] * Dv[K];
+    for (int k = 0; k < 3; k++) ds += W[3 * i + k] * sg[3 * k + j] - sg[3 * i + k] * W[3 * k + j];
+    ds -= sg[3 * i + j] * trD;
+    const double f = I < 3 ? 1.0 : 2.0;
+    work_sum += f * ds * D[3 * i + j];
+    dd += f * D[3 * i + j] * D[3 * i + j];
+  }
+  v[QRH_STAB_DRU] = dd > 0 ? work_sum / dd : 0;
+  return QRH_OK;
+}
+
+/* Solve the path state at x from the guess F (in/out). */
+static int solve_state(const qrh_material *m, int path, double x, double F[9]) {
+  double Fp[9];
+  qrh_stab_path_F(path, x, Fp);
+  qrh_mixed_bc bc;
+  if (!path_bc(path, &bc)) {
+    memcpy(F, Fp, sizeof Fp);
+    return QRH_OK;
+  }
+  /* prescribed components from the path, free ones from the guess */
+  for (int k = 0; k < 9; k++)
+    if (bc.f_fixed & (1u << k)) F[k] = Fp[k];
+  const double target[6] = {0};
+  return qrh_mixed_newton(m, &bc, target, F, NULL, NULL, NULL);
+}
+
+/* Criteria at x on the path, starting the lateral solve from Fg (updated). dx: the
+ * path increment used for Drucker. */
+static int state_at(const qrh_material *m, int path, double x, double dx, double Fg[9],
+                    double v[3]) {
+  double F[9], F2[9];
+  memcpy(F, Fg, sizeof F);
+  if (solve_state(m, path, x, F) != QRH_OK) return -1;
+  memcpy(F2, F, sizeof F2);
+  if (solve_state(m, path, x + dx, F2) != QRH_OK) return -1;
+  double dF[9];
+  for (int k = 0; k < 9; k++) dF[k] = (F2[k] - F[k]) / dx;
+  if (criteria(m, F, dF, v, NULL) != QRH_OK) return -1;
+  memcpy(Fg, F, 9 * sizeof(double));
+  return 0;
+}
+
+/* Scan one side of a path from x0 to x1 in nstep geometric (stretch) or linear (shear)
+ * steps; for each criterion the last x where it still held (before the first loss),
+ * refined by bisection. */
+static void scan_side(const qrh_material *m, int path, double x0, double x1, int nstep,
+                      int geometric, double bound[3], double *reached, double at[3],
+                      double val[3], int *states) {
+  double Fg[9], v[3];
+  qrh_stab_path_F(path, x0, Fg);
+  int done[3] = {0, 0, 0};
+  double prev = x0;
+  *reached = x0;
+  for (int c = 0; c < 3; c++) bound[c] = x1, at[c] = NAN, val[c] = 0;
+  double Fprev[9];
+  memcpy(Fprev, Fg, sizeof Fprev);
+  for (int s = 1; s <= nstep; s++) {
+    double x = geometric ? x0 * pow(x1 / x0, (double)s / nstep) : x0 + (x1 - x0) * s / nstep;
+    double dx = (x1 > x0 ? 1 : -1) * 1e-6 * fmax(fabs(x), 1e-3);
+    if (state_at(m, path, x, dx, Fg, v) != 0) {
+      for (int c = 0; c < 3; c++)
+        if (!done[c]) bound[c] = prev, done[c] = 1, at[c] = NAN;
+      break;
+    }
+    (*states)++;
+    for (int c = 0; c < 3; c++) {
+      if (done[c] || v[c] > 0) continue;
+      /* bisection between prev (holds) and x (fails) */
+      double a = prev, b = x, Fa[9], vb = v[c];
+      memcpy(Fa, Fprev, sizeof Fa);
+      for (int it = 0; it < 24 && fabs(b - a) > 1e-5 * fabs(b); it++) {
+        double mid = 0.5 * (a + b), vm[3], Fm[9];
+        memcpy(Fm, Fa, sizeof Fm);
+        if (state_at(m, path, mid, dx, Fm, vm) != 0) break;
+        (*states)++;
+        if (vm[c] > 0) a = mid, memcpy(Fa, Fm, sizeof Fa);
+        else b = mid, vb = vm[c];
+      }
+      bound[c] = a, at[c] = b, val[c] = vb, done[c] = 1;
+    }
+    *reached = x;
+    prev = x;
+    memcpy(Fprev, Fg, sizeof Fprev);
+    if (done[0] && done[1] && done[2]) break;
+  }
+}
+
+int qrh_stability_report(const qrh_material *m, qrh_stab_report *rep, qrh_error *err) {
+  if (!m || !m->type || !rep) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_stability_report: NULL argument");
+  memset(rep, 0, sizeof *rep);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  for (int c = 0; c < 3; c++) rep->lmin[c] = 0, rep->lmax[c] = HUGE_VAL, rep->gmax[c] = HUGE_VAL;
+  for (int p = 0; p < QRH_STAB_NPATHS; p++) {
+    qrh_stab_path_result *r = &rep->path[p];
+    r->path = p;
+    double b[3], at[3], val[3], reached;
+    if (qrh_stab_path_is_shear(p)) {
+      scan_side(m, p, 0.0, 10.0, 500, 0, b, &reached, at, val, &rep->states);
+      for (int c = 0; c < 3; c++) {
+        r->lo[c] = 0, r->hi[c] = b[c], r->at_x[c] = at[c], r->value_at[c] = val[c];
+        if (b[c] < rep->gmax[c]) rep->gmax[c] = b[c];
+      }
+      r->reached_lo = 0, r->reached_hi = reached;
+    } else {
+      scan_side(m, p, 1.0, 0.1, 230, 1, b, &reached, at, val, &rep->states);
+      r->reached_lo = reached;
+      for (int c = 0; c < 3; c++) r->lo[c] = b[c], r->at_x[c] = at[c], r->value_at[c] = val[c];
+      double b2[3], at2[3], val2[3];
+      scan_side(m, p, 1.0, 10.0, 230, 1, b2, &reached, at2, val2, &rep->states);
+      r->reached_hi = reached;
+      for (int c = 0; c < 3; c++) {
+        r->hi[c] = b2[c];
+        if (isnan(r->at_x[c]) && !isnan(at2[c])) r->at_x[c] = at2[c], r->value_at[c] = val2[c];
+        if (p != QRH_STAB_VOLUMETRIC) {
+          if (r->lo[c] > rep->lmin[c]) rep->lmin[c] = r->lo[c];
+          if (r->hi[c] < rep->lmax[c]) rep->lmax[c] = r->hi[c];
+        }
+      }
+    }
+  }
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  rep->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  return QRH_OK;
+}
+
+/* ---- the fit's stability constraint ------------------------------------------------- */
+
+int qrhi_stab_penalty_init(qrhi_stab_penalty *pen, const qrh_fit_problem *pb, double G,
+                           qrh_error *err) {
+  memset(pen, 0, sizeof *pen);
+  const struct qrh_stab_range *R = &pb->stab_range;
+  if (!(R->lmin > 0 && R->lmin <= 1 && R->lmax >= 1 && isfinite(R->lmax) && R->gmax >= 0 &&
+        isfinite(R->gmax)))
+    return qrhi_error_set(err, QRH_ERR_ARG,
+                          "stability range lambda=%g:%g, gamma=%g: need 0 < lambda_min <= 1 <= "
+                          "lambda_max and gamma >= 0 (finite)",
+                          R->lmin, R->lmax, R->gmax);
+  pen->G = G;
+  /* stretch paths (kinematic, isochoric): 3 states below and 3 above 1 */
+  static const int spaths[6] = {QRH_STAB_UNIAXIAL_1, QRH_STAB_UNIAXIAL_2, QRH_STAB_UNIAXIAL_3,
+                                QRH_STAB_UNIAXIAL_OFF, QRH_STAB_EQUIBIAXIAL_12, QRH_STAB_PLANAR_12};
+  for (int s = 0; s < 6; s++)
+    for (int k = 1; k <= 3; k++) {
+      if (R->lmin < 1) qrh_stab_path_F(spaths[s], 1.0 - (1.0 - R->lmin) * k / 3.0, pen->F[pen->nrows++]);
+      if (R->lmax > 1) qrh_stab_path_F(spaths[s], 1.0 + (R->lmax - 1.0) * k / 3.0, pen->F[pen->nrows++]);
+    }
+  /* the equibiaxial path is not kinematically isochoric in qrh_stab_path_F's
+   * stress-free sense, but F = diag(l, l, 1/l^2) is isochoric: fine. Shear: 6 directions
+   * x 4 amounts */
+  if (R->gmax > 0)
+    for (int d = 0; d < 6; d++)
+      for (int k = 1; k <= 4; k++) qrh_stab_path_F(QRH_STAB_SHEAR_12 + d, R->gmax * k / 4.0, pen->F[pen->nrows++]);
+  return QRH_OK;
+}
+
+void qrhi_stab_penalty_free(qrhi_stab_penalty *pen) { (void)pen; }
+
+int qrhi_stab_penalty_min(const qrhi_stab_penalty *pen, const qrh_material *m, double *qmin) {
+  double q = HUGE_VAL;
+  for (int a = 0; a < pen->nrows; a++) {
+    double v;
+    if (qrh_ellipticity(m, pen->F[a], &v, NULL, NULL, NULL) != QRH_OK) {
+      *qmin = -HUGE_VAL;
+      return -1;
+    }
+    if (v < q) q = v;
+  }
+  *qmin = q;
+  return 0;
+}
+
+int qrhi_stab_penalty_eval(const qrhi_stab_penalty *pen, const qrh_material *m, double *r,
+                           double *dq, unsigned long mask, qrh_error *err) {
+  const double sr = sqrt(pen->rho), margin = QRHI_STAB_MARGIN;
+  for (int a = 0; a < pen->nrows; a++) {
+    double A[81], N[3], av[3];
+    int st = qrh_first_elasticity(m, pen->F[a], NULL, A, err);
+    if (st != QRH_OK) return st;
+    const double q = ellipticity_of(A, N, av);
+    const double x = margin - q / pen->G;
+    r[a] = x > 0 ? sr * x : 0.0;
+    if (!dq) continue;
+    double *row = dq + (size_t)a * QRH_MAX_PARAMS;
+    for (int j = 0; j < QRH_MAX_PARAMS; j++) row[j] = 0;
+    if (!(x > 0)) continue;
+    for (int j = 0; j < m->nparam; j++) {
+      if (!(mask >> j & 1ul)) continue;
+      /* dq/dp_j = a.(dQ/dp_j)(N).a with dA/dp_j by complex step at fixed F */
+      const double h = 1e-30;
+      qrh_cx pc[QRH_MAX_PARAMS], Fc[9];
+      for (int k = 0; k < m->nparam; k++) pc[k] = qrhi_cmplx(m->p[k], k == j ? h : 0.0);
+      for (int k = 0; k < 9; k++) Fc[k] = pen->F[a][k];
+      qrhi_point_cx pt;
+      st = qrhi_eval_cx(m, pc, Fc, QRH_WANT_MATERIAL, &pt, err);
+      if (st != QRH_OK) return st;
+      double dS[6], dL[36], dA[81];
+      for (int k = 0; k < 6; k++) dS[k] = cimag(pt.pk2[k]) / h;
+      for (int k = 0; k < 36; k++) dL[k] = cimag(pt.material[k]) / h;
+      assemble_A(pen->F[a], dS, dL, dA);
+      double dQ[9], g = 0;
+      acoustic(dA, N, dQ);
+      for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) g += av[i] * dQ[3 * i + k] * av[k];
+      row[j] = -sr * g / pen->G;
+    }
+  }
+  return QRH_OK;
+}
