@@ -417,13 +417,14 @@ static void test_incompressible_vs_driver(void **state) {
 
 /* ---- cortex acceptance ------------------------------------------------------------- */
 
-static void fit_region(const char *model, const char *region, qrh_fit_result *r,
+static void fit_region(const char *model, const char *region, int objective, qrh_fit_result *r,
                        qrh_fit_problem *pb, qrh_fit_data d[3]) {
   load_region(region, d);
   const qrh_model_type *t = qrh_model_find(model);
   if (!t) print_error("model %s is not in the registry (`qrhyper models`)\n", model);
   assert_non_null(t);
   qrh_fit_problem_init(pb, t);
+  pb->objective = objective;
   for (int md = 0; md < 3; md++) pb->data[md] = &d[md];
   qrh_error e;
   int st = qrh_fit_run(pb, r, &e);
@@ -438,7 +439,8 @@ static void test_cortex_ogden1(void **state) {
   qrh_fit_data d[3];
   qrh_fit_problem pb;
   qrh_fit_result r;
-  fit_region("ogden-1", "cortex", &r, &pb, d);
+  /* the reference is an unweighted least-squares (SSE) fit */
+  fit_region("ogden-1", "cortex", QRH_FIT_SSE, &r, &pb, d);
   assert_true(r.converged);
   /* independent least-squares reference (issue 6 / THEORY section 8), within 0.005 */
   qrh_assert_close(r.r2[0], 0.926, 0, 0.005, "ogden-1 cortex R2 tension");
@@ -461,7 +463,7 @@ static void test_cortex_qr_separable(void **state) {
   qrh_fit_result r;
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  fit_region("qr-separable", "cortex", &r, &pb, d);
+  fit_region("qr-separable", "cortex", QRH_FIT_BALANCED, &r, &pb, d);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   assert_true(r.converged);
   assert_int_equal(r.nfree, 4); /* mu, alpha, mu_s, beta; kappa has no influence at J = 1 */

@@ -1,21 +1,16 @@
 /* cli_fit.c - `qrhyper fit`: fit a model's parameters to tension, compression and shear
- * curves (qrh_fit_run), report parameters, R^2 / RMSE per mode, small-strain moduli, the
- * *USER MATERIAL block (PROPS layout, qrh_umat_props_encode), plots and a JSON file.
- * All inputs are validated before anything is written to --out DIR. */
+ * curves (qrh_fit_run), report parameters with standard errors, R^2 / RMSE per mode, the
+ * objective, correlations, small-strain moduli, the stability report (qrh_stability_report)
+ * and, for QR models, the orientation spread; the *USER MATERIAL block (qrhyper props),
+ * plots and a JSON file written as a transaction (src/cli/cli_fitout.c). All inputs are
+ * validated before anything is written to --out DIR. */
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
 
-#include "cli.h"
-
-extern char **environ;
+#include "cli_fit.h"
 
 #define FIT_MAXREP 32
 #define FIT_CURVE 121
@@ -60,79 +55,9 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void json_str(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; s && *s; s++) {
-    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
-    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
-    else fputc(*s, f);
-  }
-  fputc('"', f);
-}
-
-/* gnuplot single-quoted string: '' stands for one quote. */
-static void gp_str(FILE *f, const char *s) {
-  fputc('\'', f);
-  for (; *s; s++) {
-    if (*s == '\'') fputc('\'', f);
-    fputc(*s, f);
-  }
-  fputc('\'', f);
-}
-
-static int mkdir_p(const char *dir) {
-  char buf[4096];
-  if (strlen(dir) >= sizeof buf) return -1;
-  strcpy(buf, dir);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
-  struct stat st;
-  return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
-}
-
-/* The *USER MATERIAL block exactly as `qrhyper props` prints it (cli_props, PROPS layout
- * of qrhyper.h), for the fitted material; to stdout or, with fd redirection, to a file.
- * Returns 0 on success. */
-static int props_block(const qrh_material *m, const char *matname, const char *path) {
-  char pbuf[QRH_MAX_PARAMS * 26 + 8] = "";
-  for (int j = 0; j < m->nparam; j++) {
-    size_t n = strlen(pbuf);
-    snprintf(pbuf + n, sizeof pbuf - n, "%s%.17g", j ? "," : "", m->p[j]);
-  }
-  char *av[16];
-  int ac = 0;
-  av[ac++] = "props";
-  av[ac++] = "--model", av[ac++] = (char *)qrh_model_name(m->type);
-  av[ac++] = "--case", av[ac++] = (char *)m->kase->id;
-  av[ac++] = "--params", av[ac++] = pbuf;
-  av[ac++] = "--vol", av[ac++] = (char *)qrh_vol_name(m->vol);
-  if (matname) av[ac++] = "--name", av[ac++] = (char *)matname;
-  av[ac] = NULL;
-  if (!path) return cli_props(ac, av);
-  fflush(stdout);
-  int saved = dup(STDOUT_FILENO);
-  int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (saved < 0 || fd < 0) {
-    if (saved >= 0) close(saved);
-    if (fd >= 0) close(fd);
-    return -1;
-  }
-  dup2(fd, STDOUT_FILENO);
-  close(fd);
-  int rc = cli_props(ac, av);
-  fflush(stdout);
-  dup2(saved, STDOUT_FILENO);
-  close(saved);
-  return rc;
-}
-
 /* Fitted curve on a grid covering the data (and the reference state). */
-static int curve(const qrh_material *m, const qrh_fit_data *d, double *x, double *y) {
+static int curve(const qrh_fit_problem *pb, const qrh_material *m, const qrh_fit_data *d,
+                 double *x, double *y) {
   double lo = d->mode == QRH_FIT_SHEAR ? 0 : 1, hi = lo;
   for (int i = 0; i < d->n; i++) {
     if (d->x[i] < lo) lo = d->x[i];
@@ -140,26 +65,137 @@ static int curve(const qrh_material *m, const qrh_fit_data *d, double *x, double
   }
   for (int k = 0; k < FIT_CURVE; k++) {
     x[k] = lo + (hi - lo) * k / (FIT_CURVE - 1);
-    if (qrh_fit_response(m, d->mode, x[k], 0, &y[k], NULL, NULL) != QRH_OK) return -1;
+    int st = d->mode == QRH_FIT_SHEAR && pb->shear_average
+                 ? qrh_fit_shear_response(m, QRH_FIT_SHEAR_AVERAGE, x[k], 0, &y[k], NULL, NULL)
+                 : qrh_fit_response(m, d->mode, x[k], 0, &y[k], NULL, NULL);
+    if (st != QRH_OK) return -1;
   }
   return 0;
 }
 
-static int run_gnuplot(const char *script) {
-  pid_t pid;
-  char *argv[] = {"gnuplot", (char *)script, NULL};
-  if (posix_spawnp(&pid, "gnuplot", NULL, NULL, argv, environ) != 0) return -1;
-  int status;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+double cli_worst_r2(const qrh_fit_result *r) {
+  double w = HUGE_VAL;
+  for (int md = 0; md < 3; md++)
+    if (r->npts[md] && r->r2[md] < w) w = r->r2[md];
+  return w;
+}
+
+/* Orientation spread of a QR model (issue 15 item 4). */
+void cli_orientation(const qrh_material *m, const qrh_fit_data *const data[3], FILE *j) {
+  double g = 0, lt = 1, lc = 1;
+  for (int md = 0; md < 3; md++)
+    for (int i = 0; data[md] && i < data[md]->n; i++) {
+      double x = data[md]->x[i];
+      if (md == QRH_FIT_SHEAR) g = fmax(g, fabs(x));
+      else if (md == QRH_FIT_TENSION) lt = fmax(lt, x);
+      else lc = fmin(lc, x);
+    }
+  if (g == 0) g = 0.2;
+  if (lt == 1) lt = 1.1;
+  double P[QRH_FIT_NSHEAR_DIRS], worst = 0, Pavg = 0;
+  int ok = 1;
+  for (int d = 0; d < QRH_FIT_NSHEAR_DIRS; d++) {
+    ok &= qrh_fit_shear_response(m, d, g, 0, &P[d], NULL, NULL) == QRH_OK;
+    Pavg += P[d] / QRH_FIT_NSHEAR_DIRS;
+  }
+  for (int d = 1; ok && d < QRH_FIT_NSHEAR_DIRS; d++) worst = fmax(worst, fabs(P[d] - P[0]) / fabs(P[0]));
+  /* normal stresses in aligned shear */
+  double F[9] = {1, g, 0, 0, 1, 0, 0, 0, 1};
+  qrh_point pt;
+  qrh_material ma = *m;
+  ma.has_axes = 0;
+  ok &= qrh_eval(&ma, F, 0, &pt, NULL) == QRH_OK;
+  static const double s2 = 0.70710678118654752, s3 = 0.57735026918962576;
+  static const double axes[7][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {s2, s2, 0}, {s2, 0, s2}, {0, s2, s2}, {s3, s3, s3}};
+  static const char *const an[7] = {"e1", "e2", "e3", "(e1+e2)/sqrt2", "(e1+e3)/sqrt2", "(e2+e3)/sqrt2", "(e1+e2+e3)/sqrt3"};
+  double U[7], worst_u = 0;
+  for (int a = 0; ok && a < 7; a++) ok &= qrh_fit_axis_response(m, axes[a], lt, &U[a], NULL) == QRH_OK;
+  for (int a = 1; ok && a < 7; a++) worst_u = fmax(worst_u, fabs(U[a] - U[0]) / fabs(U[0]));
+  if (!ok) {
+    if (!j) printf("orientation spread: not available (a rotated test could not be evaluated)\n");
+    else fprintf(j, "null");
+    return;
+  }
+  if (!j) {
+    printf("orientation spread (QR models depend on the material frame; THEORY section 1):\n");
+    printf("  simple shear g = %.3g: sigma_ij =", g);
+    for (int d = 0; d < QRH_FIT_NSHEAR_DIRS; d++) printf(" %s %.4g", qrh_fit_shear_dir_name(d), P[d]);
+    printf(" (average %.4g); largest difference from e1(x)e2: %.1f %%\n", Pavg, 100 * worst);
+    printf("  aligned shear normal stresses: sigma11 = %.4g, sigma22 = %.4g, sigma33 = %.4g\n",
+           pt.cauchy[0], pt.cauchy[1], pt.cauchy[2]);
+    printf("  uniaxial l = %.3g along", lt);
+    for (int a = 0; a < 7; a++) printf(" %s %.4g", an[a], U[a]);
+    printf("; largest difference from e1: %.1f %%\n", 100 * worst_u);
+    printf("  for isotropic tissue (grey matter) this spread is model error that R2 on aligned "
+           "data does not show (--orientation average fits the mean of the six shears); for "
+           "fibrous tissue (white matter) align the material axes with the fibres (PROPS axes, "
+           "qrhyper props --axes)\n");
+  } else {
+    fprintf(j, "{\"shear_gamma\": %.17g, \"shear\": {", g);
+    for (int d = 0; d < QRH_FIT_NSHEAR_DIRS; d++) {
+      fprintf(j, "%s\"%s\": ", d ? ", " : "", qrh_fit_shear_dir_name(d));
+      cli_json_num(j, P[d]);
+    }
+    fprintf(j, ", \"average\": ");
+    cli_json_num(j, Pavg);
+    fprintf(j, "}, \"shear_max_rel_diff\": ");
+    cli_json_num(j, worst);
+    fprintf(j, ", \"aligned_shear_normal_stress\": [");
+    cli_json_num(j, pt.cauchy[0]);
+    fputs(", ", j);
+    cli_json_num(j, pt.cauchy[1]);
+    fputs(", ", j);
+    cli_json_num(j, pt.cauchy[2]);
+    fprintf(j, "], \"uniaxial_stretch\": %.17g, \"uniaxial\": {", lt);
+    for (int a = 0; a < 7; a++) {
+      fprintf(j, "%s\"%s\": ", a ? ", " : "", an[a]);
+      cli_json_num(j, U[a]);
+    }
+    fprintf(j, "}, \"uniaxial_max_rel_diff\": ");
+    cli_json_num(j, worst_u);
+    fputc('}', j);
+  }
+}
+
+/* Parameter uncertainty and flags (item 5). */
+static void print_uncertainty(const qrh_model_type *t, const qrh_fit_result *r) {
+  int flagged = 0;
+  double smax = 0;
+  for (int j = 0; j < r->np; j++)
+    if (r->state[j] == QRH_FIT_FREE && qrh_model_param(t, j)->unit && strstr(qrh_model_param(t, j)->unit, "Pa"))
+      smax = fmax(smax, fabs(r->p[j]));
+  for (int a = 0; a < r->np; a++)
+    for (int b = a + 1; b < r->np; b++)
+      if (r->state[a] == QRH_FIT_FREE && r->state[b] == QRH_FIT_FREE && fabs(r->corr[r->np * a + b]) > 0.99) {
+        printf("  WARNING: %s and %s are correlated (%.4f > 0.99): over-parametrized, fix one "
+               "or use fewer terms\n",
+               qrh_model_param(t, a)->name, qrh_model_param(t, b)->name, r->corr[r->np * a + b]);
+        flagged = 1;
+      }
+  for (int j = 0; j < r->np; j++) {
+    if (r->state[j] != QRH_FIT_FREE) continue;
+    const char *u = qrh_model_param(t, j)->unit;
+    if (u && strstr(u, "Pa") && fabs(r->p[j]) < 1e-3 * smax) {
+      printf("  WARNING: %s = %.3g is below 1e-3 of the largest modulus: its term vanishes "
+             "(a model with fewer terms fits as well)\n", qrh_model_param(t, j)->name, r->p[j]);
+      flagged = 1;
+    }
+    if (!isfinite(r->stderr_p[j])) {
+      printf("  WARNING: %s is not identifiable from these data (rank-deficient Jacobian)\n",
+             qrh_model_param(t, j)->name);
+      flagged = 1;
+    }
+  }
+  if (!flagged) printf("  no parameter pair correlated above 0.99, no vanishing term\n");
 }
 
 int cli_fit(int argc, char **argv) {
   static const char *const cmd = "fit";
   static const char *const opts[] = {"--model", "--case", "--vol", "--tension", "--compression",
                                      "--shear", "--weights", "--fix", "--start", "--out",
-                                     "--starts", "--name", "--repeat", NULL};
-  static const char *const flags[] = {"--no-plot", NULL};
+                                     "--starts", "--name", "--repeat", "--objective",
+                                     "--stability", "--orientation", NULL};
+  static const char *const flags[] = {"--no-plot", "--validate", NULL};
   if (cli_check_options(cmd, argc, argv, opts, flags)) return 2;
   const char *mname = cli_opt(argc, argv, "--model");
   if (!mname) return cli_fail(cmd, "--model NAME is required (see `qrhyper models`)");
@@ -175,6 +211,7 @@ int cli_fit(int argc, char **argv) {
     pb.vol = qrh_vol_find(vs);
     if (pb.vol < 0) return cli_fail(cmd, "--vol: unknown volumetric function '%s' (quadratic, log, simo)", vs);
   }
+  if (cli_parse_objective(cmd, cli_opt(argc, argv, "--objective"), &pb.objective)) return 2;
   const char *ws = cli_opt(argc, argv, "--weights");
   if (ws) {
     int n = 0;
@@ -183,6 +220,11 @@ int cli_fit(int argc, char **argv) {
     for (int k = 0; k < 3; k++)
       if (!(pb.weight[k] > 0))
         return cli_fail(cmd, "--weights: weight %d = %g must be > 0", k + 1, pb.weight[k]);
+  }
+  const char *os = cli_opt(argc, argv, "--orientation");
+  if (os) {
+    if (strcmp(os, "average") == 0) pb.shear_average = 1;
+    else if (strcmp(os, "aligned") != 0) return cli_fail(cmd, "--orientation: '%s' is not aligned or average", os);
   }
   const char *ss = cli_opt(argc, argv, "--starts");
   if (ss) {
@@ -239,9 +281,13 @@ int cli_fit(int argc, char **argv) {
     cli_fail(cmd, "no data: give at least one of --tension, --compression, --shear FILE");
     goto done;
   }
+  if (cli_parse_stability(cmd, cli_opt(argc, argv, "--stability"), pb.data, &pb.stab_on, &pb.stab_range))
+    goto done;
+  struct qrh_stab_range twice;
+  cli_stab_twice(pb.data, &twice);
   const char *out = cli_opt(argc, argv, "--out");
   const char *matname = cli_opt(argc, argv, "--name");
-  qrh_fit_result res;
+  qrh_fit_result res, free_res;
   /* timing (benchmark figure, --repeat N: median of N identical fits) */
   double times[1000], elapsed = 0;
   for (int k = 0; k < repeat; k++) {
@@ -259,24 +305,37 @@ int cli_fit(int argc, char **argv) {
       times[b] = times[b - 1], times[b - 1] = tmp;
     }
   elapsed = repeat % 2 ? times[repeat / 2] : 0.5 * (times[repeat / 2 - 1] + times[repeat / 2]);
+  int have_free = 0;
+  if (pb.stab_on) { /* what the constraint costs */
+    qrh_fit_problem pf = pb;
+    pf.stab_on = 0;
+    have_free = qrh_fit_run(&pf, &free_res, NULL) == QRH_OK;
+  }
   qrh_material m;
-  if (qrh_material_setup(&m, t, pb.kase, res.p, qrh_model_nparam(t), &e) ||
-      qrh_material_set_vol(&m, pb.vol, &e)) {
+  if (cli_fit_material(&pb, res.p, &m, &e)) {
     cli_fail(cmd, "fitted parameters rejected: %s", e.msg);
     goto done;
   }
   qrh_moduli mod;
   qrh_error em;
   int have_mod = qrh_material_moduli(&m, QRH_MODULI_AUTO, &mod, &em) == QRH_OK;
+  qrh_stab_report srep;
+  int have_stab = qrh_stability_report(&m, &srep, NULL) == QRH_OK;
   /* report */
-  printf("qrhyper fit: model %s, case %s, %d free parameter%s, data:", qrh_model_name(t), m.kase->id,
-         res.nfree, res.nfree == 1 ? "" : "s");
+  printf("qrhyper fit: model %s, case %s, %d free parameter%s, objective %s%s, data:", qrh_model_name(t),
+         m.kase->id, res.nfree, res.nfree == 1 ? "" : "s", qrh_fit_objective_name(pb.objective),
+         pb.objective == QRH_FIT_BALANCED ? " (sum_m w_m (1 - R2_m))" : " (sum_m w_m sum_i (P - y)^2)");
   for (int md = 0; md < 3; md++)
     if (pb.data[md]) printf(" %s %d (w %g)", qrh_fit_mode_name(md), res.npts[md], pb.weight[md]);
-  printf("\nparameters:\n");
+  if (pb.shear_average) printf("; shear fitted as the orientation average of the six simple shears");
+  printf("\nparameters (standard errors from the Jacobian at the optimum):\n");
   for (int j = 0; j < qrh_model_nparam(t); j++) {
     printf("  %-8s = %-14.8g %-4s %s", qrh_model_param(t, j)->name, res.p[j], qrh_model_param(t, j)->unit,
            state_text(res.state[j]));
+    if (res.state[j] == QRH_FIT_FREE) {
+      if (isfinite(res.stderr_p[j])) printf(" +- %.3g", res.stderr_p[j]);
+      else printf(" +- (not identifiable)");
+    }
     if (res.state[j] == QRH_FIT_DROPPED && strcmp(qrh_model_param(t, j)->name, "kappa") == 0)
       printf(" (no influence on the objective: every test is isochoric, J = 1; choose it for "
              "the FE model with --fix kappa=VALUE)");
@@ -284,19 +343,39 @@ int cli_fit(int argc, char **argv) {
       printf(" (no influence on the given tests: held at its start value)");
     printf("\n");
   }
-  printf("optimizer: Levenberg-Marquardt (exact Jacobian, dgels), %d start%s, best start %d: "
-         "%d iterations, cost %.6g, %s (%s)\n",
+  print_uncertainty(t, &res);
+  printf("optimizer: MINPACK lmder (cminpack; exact Jacobian), %d start%s, best start %d: "
+         "%d Jacobian evaluations, cost %.6g (start %.6g), gradient cosine %.2g, %s (%s)\n",
          res.nstarts, res.nstarts == 1 ? "" : "s", res.best_start, res.iterations, res.cost,
-         res.converged ? "converged" : "NOT converged", res.reason);
-  printf("fit time: %.2f ms (%d starts, %d LM iterations in total", elapsed * 1e3, res.nstarts,
+         res.start_value, res.kkt, res.converged ? "converged" : "NOT converged", res.reason);
+  printf("fit time: %.2f ms (%d starts, %d Jacobian evaluations in total", elapsed * 1e3, res.nstarts,
          res.total_iterations);
   if (repeat > 1) printf("; median of %d runs, min %.2f ms", repeat, times[0] * 1e3);
   printf(")\n");
   printf("  mode          n   R2         RMSE\n");
   for (int md = 0; md < 3; md++)
-    if (pb.data[md])
-      printf("  %-12s %3d   %-9.5f  %.5g %s\n", qrh_fit_mode_name(md), res.npts[md], res.r2[md],
-             res.rmse[md], qrh_model_param(t, 0)->unit);
+    if (pb.data[md]) {
+      printf("  %-12s %3d   ", qrh_fit_mode_name(md), res.npts[md]);
+      if (isfinite(res.r2[md])) printf("%-9.5f", res.r2[md]);
+      else printf("%-9s", "undefined");
+      printf("  %.5g %s%s\n", res.rmse[md], qrh_model_param(t, 0)->unit,
+             isfinite(res.r2[md]) ? "" : " (the data have no spread: every stress is equal)");
+    }
+  if (pb.stab_on) {
+    printf("stability constraint: strongly elliptic on stretch [%.3g, %.3g] and shear <= %.3g "
+           "(%s): smallest acoustic-tensor eigenvalue %.4g %s after %d penalty round%s",
+           pb.stab_range.lmin, pb.stab_range.lmax, pb.stab_range.gmax,
+           cli_opt(argc, argv, "--stability") ? "--stability" : "default: twice the data range",
+           res.stab_min_eig, qrh_model_param(t, 0)->unit, res.stab_rounds, res.stab_rounds == 1 ? "" : "s");
+    if (have_free)
+      printf("; cost of the constraint: worst-mode R2 %.4f -> %.4f\n", cli_worst_r2(&free_res), cli_worst_r2(&res));
+    else
+      printf("\n");
+  } else {
+    printf("stability constraint: none (--stability none)\n");
+  }
+  if (have_stab) cli_stab_print(&m, &srep, &twice);
+  if (qrh_model_uses_case(t)) cli_orientation(&m, pb.data, NULL);
   if (have_mod)
     printf("small-strain moduli (qrh_material_moduli%s): mu_stretch = %.6g, mu_shear(12) = %.6g %s; "
            "incompressible Young's modulus E0 = 3 mu_stretch = %.6g %s; kappa = %.6g %s%s\n",
@@ -305,9 +384,39 @@ int cli_fit(int argc, char **argv) {
            qrh_model_param(t, 0)->unit, mod.isotropic ? " (isotropic)" : " (mu_stretch != mu_shear: anisotropic at small strain)");
   else
     printf("small-strain moduli: not available (%s)\n", em.msg);
+  /* cross-validation: fit on two modes, predict the third */
+  double heldout[3] = {NAN, NAN, NAN};
+  int do_val = cli_flag(argc, argv, "--validate");
+  if (do_val) {
+    printf("cross-validation (fit on two modes, predict the third):\n");
+    for (int md = 0; md < 3; md++) {
+      if (!pb.data[md]) continue;
+      qrh_fit_problem pv = pb;
+      pv.data[md] = NULL;
+      int others = 0;
+      for (int k = 0; k < 3; k++) others += pv.data[k] != NULL;
+      if (!others) continue;
+      qrh_fit_result rv;
+      qrh_material mv;
+      qrh_error ev;
+      if (qrh_fit_run(&pv, &rv, &ev) != QRH_OK || cli_fit_material(&pv, rv.p, &mv, &ev) != QRH_OK) {
+        printf("  held out %-12s: fit failed (%s)\n", qrh_fit_mode_name(md), ev.msg);
+        continue;
+      }
+      double r2 = NAN;
+      int st = pb.shear_average && md == QRH_FIT_SHEAR ? QRH_ERR_ARG : qrh_fit_score(&mv, pb.data[md], &r2, NULL, &ev);
+      heldout[md] = st == QRH_OK ? r2 : NAN;
+      int held = 0;
+      for (int j = 0; j < rv.np; j++) held += rv.state[j] == QRH_FIT_DROPPED && strcmp(qrh_model_param(t, j)->name, "kappa");
+      printf("  held out %-12s: R2 = %.4f (fitted on the other modes: worst-mode R2 %.4f)%s\n",
+             qrh_fit_mode_name(md), heldout[md], cli_worst_r2(&rv),
+             held ? "; parameters without influence on the other modes were held at their start "
+                    "values, so this is no prediction (decoupled model)" : "");
+    }
+  }
   printf("*USER MATERIAL block (qrhyper props):\n");
   fflush(stdout);
-  int have_block = props_block(&m, matname, NULL) == 0;
+  int have_block = cli_props_block(&m, matname, NULL) == 0;
   if (!have_block) printf("*USER MATERIAL block missing: `qrhyper props` failed for this material\n");
   printf("R2");
   for (int md = 0; md < 3; md++) {
@@ -315,31 +424,28 @@ int cli_fit(int argc, char **argv) {
     else printf(" %s=-", qrh_fit_mode_name(md));
   }
   printf("\n");
+  fflush(stdout);
 
   rc = res.converged ? 0 : 1;
   if (!res.converged)
     fprintf(stderr, "qrhyper fit: warning: the optimizer did not converge (%s)\n", res.reason);
   if (!out) goto done;
-  if (mkdir_p(out)) {
-    rc = cli_fail(cmd, "--out %s: cannot create directory (%s)", out, strerror(errno));
-    goto done;
-  }
-  size_t ol = strlen(out);
-  char *path = malloc(ol + 64);
-  if (!path) {
-    rc = cli_fail(cmd, "out of memory");
+  for (int md = 0; md < 3; md++)
+    if (files[md] && !cli_utf8_valid(files[md]))
+      fprintf(stderr, "qrhyper fit: note: the file name %s is not valid UTF-8; fit.json stores it "
+                      "with U+FFFD replacement characters\n", qrh_fit_mode_name(md));
+  cli_outdir od;
+  if (cli_out_begin(&od, cmd, out, files, 3)) {
+    rc = 2;
     goto done;
   }
   /* plots: gnuplot script with inline data blocks, one SVG per mode */
-  int plotted[3] = {0, 0, 0}, do_plot = !cli_flag(argc, argv, "--no-plot");
-  snprintf(path, ol + 64, "%s/fit.gp", out);
-  FILE *g = fopen(path, "w");
-  if (!g) {
-    rc = cli_fail(cmd, "cannot write %s (%s)", path, strerror(errno));
-    free(path);
-    goto done;
-  }
-  fprintf(g, "# qrhyper fit: data and fitted curves, model %s (regenerate: gnuplot fit.gp)\n",
+  int do_plot = !cli_flag(argc, argv, "--no-plot"), nsvg = 0;
+  const char *svgs[3];
+  static const char *const svg_name[3] = {"fit_tension.svg", "fit_compression.svg", "fit_shear.svg"};
+  FILE *g = cli_out_open(&od, "fit.gp");
+  if (!g) goto fail;
+  fprintf(g, "# qrhyper fit: data and fitted curves, model %s (regenerate: cd DIR && gnuplot fit.gp)\n",
           qrh_model_name(t));
   fprintf(g, "set terminal svg size 640,480 dynamic enhanced font 'sans,12'\n");
   fprintf(g, "set key top left\nset grid\n");
@@ -347,21 +453,14 @@ int cli_fit(int argc, char **argv) {
     if (!pb.data[md]) continue;
     const qrh_fit_data *d = pb.data[md];
     double cx[FIT_CURVE], cy[FIT_CURVE];
-    if (curve(&m, d, cx, cy)) continue;
+    if (curve(&pb, &m, d, cx, cy)) continue;
     const char *mn = qrh_fit_mode_name(md);
     fprintf(g, "$data_%s << EOD\n", mn);
     for (int i = 0; i < d->n; i++) fprintf(g, "%.10g %.10g\n", d->x[i], d->y[i]);
     fprintf(g, "EOD\n$fit_%s << EOD\n", mn);
     for (int i = 0; i < FIT_CURVE; i++) fprintf(g, "%.10g %.10g\n", cx[i], cy[i]);
-    fprintf(g, "EOD\n");
-    char o[96];
-    snprintf(o, sizeof o, "/fit_%s.svg", mn);
-    char *op = malloc(ol + sizeof o);
-    if (!op) continue;
-    snprintf(op, ol + sizeof o, "%s%s", out, o);
-    fprintf(g, "set output ");
-    gp_str(g, op);
-    free(op);
+    fprintf(g, "EOD\nset output ");
+    cli_gp_str(g, svg_name[md]);
     fprintf(g, "\nset title '%s: %s, R^2 = %.4f'\n", mn, qrh_model_name(t), res.r2[md]);
     fprintf(g, "set xlabel '%s'\nset ylabel 'nominal stress %s [%s]'\n",
             md == QRH_FIT_SHEAR ? "amount of shear {/Symbol g}" : "stretch {/Symbol l}",
@@ -369,70 +468,131 @@ int cli_fit(int argc, char **argv) {
     fprintf(g, "plot $data_%s with points pt 7 ps 0.8 title 'data', "
                "$fit_%s with lines lw 2 title '%s fit'\n",
             mn, mn, qrh_model_name(t));
-    plotted[md] = 1;
+    svgs[nsvg++] = svg_name[md];
   }
   fprintf(g, "unset output\n");
-  fclose(g);
-  int gp_ok = do_plot && run_gnuplot(path) == 0;
-  if (do_plot && !gp_ok)
-    fprintf(stderr, "qrhyper fit: warning: gnuplot failed or is not installed; the plot "
-                    "script %s is kept (gnuplot-nox)\n", path);
+  if (cli_out_close(&od, g, "fit.gp")) goto fail;
+  int gp_ok = 0;
+  if (do_plot && nsvg) {
+    gp_ok = cli_out_gnuplot(&od, "fit.gp", svgs, nsvg) == 0;
+    if (!gp_ok)
+      fprintf(stderr, "qrhyper fit: warning: gnuplot failed, is not installed or could not write "
+                      "the plots; the plot script fit.gp is kept (gnuplot-nox)\n");
+  }
   if (have_block) {
-    snprintf(path, ol + 64, "%s/umat_props.inp", out);
-    if (props_block(&m, matname, path) != 0)
-      fprintf(stderr, "qrhyper fit: warning: could not write %s\n", path);
+    FILE *u = cli_out_open(&od, "umat_props.inp");
+    if (!u) goto fail;
+    if (cli_props_block(&m, matname, u) != 0) {
+      fclose(u);
+      cli_fail(cmd, "writing %s/umat_props.inp failed: nothing written to %s", out, out);
+      goto fail;
+    }
+    if (cli_out_close(&od, u, "umat_props.inp")) goto fail;
   }
-  snprintf(path, ol + 64, "%s/fit.json", out);
-  FILE *j = fopen(path, "w");
-  if (!j) {
-    rc = cli_fail(cmd, "cannot write %s (%s)", path, strerror(errno));
-    free(path);
-    goto done;
-  }
+  FILE *j = cli_out_open(&od, "fit.json");
+  if (!j) goto fail;
   fprintf(j, "{\n  \"model\": ");
-  json_str(j, qrh_model_name(t));
+  cli_json_str(j, qrh_model_name(t));
   fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", qrh_model_id(t));
-  json_str(j, m.kase->id);
+  cli_json_str(j, m.kase->id);
   fprintf(j, ",\n  \"vol\": ");
-  json_str(j, qrh_vol_name(m.vol));
+  cli_json_str(j, qrh_vol_name(m.vol));
+  fprintf(j, ",\n  \"objective\": ");
+  cli_json_str(j, qrh_fit_objective_name(pb.objective));
+  fprintf(j, ",\n  \"orientation\": \"%s\"", pb.shear_average ? "average" : "aligned");
   fprintf(j, ",\n  \"parameters\": [");
   for (int k = 0; k < qrh_model_nparam(t); k++) {
     fprintf(j, "%s\n    {\"name\": ", k ? "," : "");
-    json_str(j, qrh_model_param(t, k)->name);
+    cli_json_str(j, qrh_model_param(t, k)->name);
     fprintf(j, ", \"unit\": ");
-    json_str(j, qrh_model_param(t, k)->unit);
-    fprintf(j, ", \"value\": %.17g, \"state\": \"%s\"}", res.p[k], state_text(res.state[k]));
+    cli_json_str(j, qrh_model_param(t, k)->unit);
+    fprintf(j, ", \"value\": ");
+    cli_json_num(j, res.p[k]);
+    fprintf(j, ", \"state\": \"%s\", \"stderr\": ", state_text(res.state[k]));
+    if (res.state[k] == QRH_FIT_FREE) cli_json_num(j, res.stderr_p[k]);
+    else fputs("null", j);
+    fputc('}', j);
   }
-  fprintf(j, "\n  ],\n  \"modes\": {");
+  fprintf(j, "\n  ],\n  \"correlation\": [");
+  for (int a = 0; a < res.np; a++) {
+    fprintf(j, "%s[", a ? ", " : "");
+    for (int b = 0; b < res.np; b++) {
+      if (b) fputs(", ", j);
+      if (res.state[a] == QRH_FIT_FREE && res.state[b] == QRH_FIT_FREE) cli_json_num(j, res.corr[res.np * a + b]);
+      else fputs("null", j);
+    }
+    fputc(']', j);
+  }
+  fprintf(j, "],\n  \"modes\": {");
   int first = 1;
   for (int md = 0; md < 3; md++) {
     if (!pb.data[md]) continue;
     fprintf(j, "%s\n    \"%s\": {\"file\": ", first ? "" : ",", qrh_fit_mode_name(md));
-    json_str(j, files[md]);
-    fprintf(j, ", \"n\": %d, \"weight\": %.17g, \"r2\": %.17g, \"rmse\": %.17g, \"plot\": ",
-            res.npts[md], pb.weight[md], res.r2[md], res.rmse[md]);
-    if (gp_ok && plotted[md]) fprintf(j, "\"fit_%s.svg\"}", qrh_fit_mode_name(md));
+    cli_json_str(j, files[md]);
+    fprintf(j, ", \"n\": %d, \"weight\": %.17g, \"r2\": ", res.npts[md], pb.weight[md]);
+    cli_json_num(j, res.r2[md]);
+    fprintf(j, ", \"rmse\": ");
+    cli_json_num(j, res.rmse[md]);
+    fprintf(j, ", \"heldout_r2\": ");
+    cli_json_num(j, do_val ? heldout[md] : NAN);
+    fprintf(j, ", \"plot\": ");
+    if (gp_ok) fprintf(j, "\"%s\"}", svg_name[md]);
     else fprintf(j, "null}");
     first = 0;
   }
-  fprintf(j, "\n  },\n  \"optimizer\": {\"method\": \"levenberg-marquardt\", \"jacobian\": "
+  fprintf(j, "\n  },\n  \"optimizer\": {\"method\": \"minpack-lmder\", \"jacobian\": "
              "\"exact (complex step + implicit lateral stretch)\", \"starts\": %d, "
-             "\"best_start\": %d, \"iterations\": %d, \"total_iterations\": %d, \"cost\": "
-             "%.17g, \"converged\": %s, \"reason\": ",
-          res.nstarts, res.best_start, res.iterations, res.total_iterations, res.cost,
-          res.converged ? "true" : "false");
-  json_str(j, res.reason);
+             "\"best_start\": %d, \"iterations\": %d, \"total_iterations\": %d, \"cost\": ",
+          res.nstarts, res.best_start, res.iterations, res.total_iterations);
+  cli_json_num(j, res.cost);
+  fprintf(j, ", \"start_cost\": ");
+  cli_json_num(j, res.start_value);
+  fprintf(j, ", \"gradient_cosine\": ");
+  cli_json_num(j, res.kkt);
+  fprintf(j, ", \"converged\": %s, \"reason\": ", res.converged ? "true" : "false");
+  cli_json_str(j, res.reason);
   fprintf(j, ", \"start_costs\": [");
-  for (int s = 0; s < res.nstarts; s++)
-    fprintf(j, "%s%.17g", s ? ", " : "", isfinite(res.start_cost[s]) ? res.start_cost[s] : -1.0);
+  for (int s = 0; s < res.nstarts; s++) {
+    if (s) fputs(", ", j);
+    cli_json_num(j, res.start_cost[s]);
+  }
   fprintf(j, "], \"elapsed_s\": %.6g},\n", elapsed);
-  if (have_mod)
-    fprintf(j, "  \"small_strain\": {\"mu_stretch\": %.17g, \"mu_shear\": [%.17g, %.17g, %.17g], "
-               "\"E0_incompressible\": %.17g, \"kappa\": %.17g, \"isotropic\": %s},\n",
-            mod.mu_stretch, mod.mu_shear[0], mod.mu_shear[1], mod.mu_shear[2], 3 * mod.mu_stretch,
-            mod.kappa, mod.isotropic ? "true" : "false");
-  else
+  fprintf(j, "  \"stability_constraint\": ");
+  if (pb.stab_on) {
+    fprintf(j, "{\"lambda\": [%.17g, %.17g], \"gamma\": %.17g, \"min_eigenvalue\": ", pb.stab_range.lmin,
+            pb.stab_range.lmax, pb.stab_range.gmax);
+    cli_json_num(j, res.stab_min_eig);
+    fprintf(j, ", \"rounds\": %d, \"worst_r2_unconstrained\": ", res.stab_rounds);
+    cli_json_num(j, have_free ? cli_worst_r2(&free_res) : NAN);
+    fprintf(j, ", \"worst_r2\": ");
+    cli_json_num(j, cli_worst_r2(&res));
+    fputc('}', j);
+  } else {
+    fputs("null", j);
+  }
+  fprintf(j, ",\n  \"stability\": ");
+  if (have_stab) cli_stab_json(j, &srep, &twice);
+  else fputs("null", j);
+  fprintf(j, ",\n  \"orientation_spread\": ");
+  if (qrh_model_uses_case(t)) cli_orientation(&m, pb.data, j);
+  else fputs("null", j);
+  fprintf(j, ",\n");
+  if (have_mod) {
+    fprintf(j, "  \"small_strain\": {\"mu_stretch\": ");
+    cli_json_num(j, mod.mu_stretch);
+    fprintf(j, ", \"mu_shear\": [");
+    for (int k = 0; k < 3; k++) {
+      if (k) fputs(", ", j);
+      cli_json_num(j, mod.mu_shear[k]);
+    }
+    fprintf(j, "], \"E0_incompressible\": ");
+    cli_json_num(j, 3 * mod.mu_stretch);
+    fprintf(j, ", \"kappa\": ");
+    cli_json_num(j, mod.kappa);
+    fprintf(j, ", \"isotropic\": %s},\n", mod.isotropic ? "true" : "false");
+  } else {
     fprintf(j, "  \"small_strain\": null,\n");
+  }
   fprintf(j, "  \"umat_props\": ");
   if (have_block) {
     double props[64];
@@ -444,12 +604,17 @@ int cli_fit(int argc, char **argv) {
   }
   fprintf(j, ",\n  \"r2\": {");
   for (int md = 0, c = 0; md < 3; md++)
-    if (pb.data[md]) fprintf(j, "%s\"%s\": %.17g", c++ ? ", " : "", qrh_fit_mode_name(md), res.r2[md]);
+    if (pb.data[md]) {
+      fprintf(j, "%s\"%s\": ", c++ ? ", " : "", qrh_fit_mode_name(md));
+      cli_json_num(j, res.r2[md]);
+    }
   fprintf(j, "}\n}\n");
-  fclose(j);
-  free(path);
-  printf("wrote %s/fit.json%s%s\n", out, have_block ? ", umat_props.inp" : "",
-         gp_ok ? ", fit.gp and fit_*.svg" : ", fit.gp");
+  if (cli_out_close(&od, j, "fit.json")) goto fail;
+  if (cli_out_commit(&od)) rc = 2;
+  goto done;
+fail:
+  cli_out_abort(&od);
+  rc = 2;
 done:
   for (int md = 0; md < 3; md++) qrh_fit_data_free(&data[md]);
   return rc;

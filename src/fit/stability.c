@@ -438,16 +438,15 @@ int qrhi_stab_penalty_init(qrhi_stab_penalty *pen, const qrh_fit_problem *pb, do
                           R->lmin, R->lmax, R->gmax);
   pen->G = G;
   /* stretch paths (kinematic, isochoric): 3 states below and 3 above 1 */
-  static const int spaths[6] = {QRH_STAB_UNIAXIAL_1, QRH_STAB_UNIAXIAL_2, QRH_STAB_UNIAXIAL_3,
-                                QRH_STAB_UNIAXIAL_OFF, QRH_STAB_EQUIBIAXIAL_12, QRH_STAB_PLANAR_12};
-  for (int s = 0; s < 6; s++)
+  static const int spaths[8] = {QRH_STAB_UNIAXIAL_1, QRH_STAB_UNIAXIAL_2, QRH_STAB_UNIAXIAL_3,
+                                QRH_STAB_UNIAXIAL_OFF, QRH_STAB_EQUIBIAXIAL_12, QRH_STAB_EQUIBIAXIAL_23,
+                                QRH_STAB_PLANAR_12, QRH_STAB_PLANAR_32};
+  for (int s = 0; s < 8; s++)
     for (int k = 1; k <= 3; k++) {
       if (R->lmin < 1) qrh_stab_path_F(spaths[s], 1.0 - (1.0 - R->lmin) * k / 3.0, pen->F[pen->nrows++]);
       if (R->lmax > 1) qrh_stab_path_F(spaths[s], 1.0 + (R->lmax - 1.0) * k / 3.0, pen->F[pen->nrows++]);
     }
-  /* the equibiaxial path is not kinematically isochoric in qrh_stab_path_F's
-   * stress-free sense, but F = diag(l, l, 1/l^2) is isochoric: fine. Shear: 6 directions
-   * x 4 amounts */
+  /* shear: 6 directions x 4 amounts */
   if (R->gmax > 0)
     for (int d = 0; d < 6; d++)
       for (int k = 1; k <= 4; k++) qrh_stab_path_F(QRH_STAB_SHEAR_12 + d, R->gmax * k / 4.0, pen->F[pen->nrows++]);

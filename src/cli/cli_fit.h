@@ -1,0 +1,53 @@
+/* cli_fit.h - helpers shared by `qrhyper fit` and `qrhyper discover` (src/cli/cli_fitout.c). */
+#ifndef QRH_CLI_FIT_H
+#define QRH_CLI_FIT_H
+
+#include "cli.h"
+
+/* JSON: a number (non-finite -> null); a string (escaped; invalid UTF-8 -> U+FFFD). */
+void cli_json_num(FILE *f, double x);
+void cli_json_str(FILE *f, const char *s);
+int cli_utf8_valid(const char *s);
+/* gnuplot single-quoted string. */
+void cli_gp_str(FILE *f, const char *s);
+
+/* The *USER MATERIAL block of m exactly as `qrhyper props` prints it, to stdout (to =
+ * NULL) or to the file to. Returns 0 on success (every write checked). */
+int cli_props_block(const qrh_material *m, const char *matname, FILE *to);
+
+/* --stability RANGE|none|auto (NULL: auto = twice the data range) and --objective. */
+void cli_stab_twice(const qrh_fit_data *const data[3], struct qrh_stab_range *r);
+int cli_parse_stability(const char *cmd, const char *s, const qrh_fit_data *const data[3],
+                        int *on, struct qrh_stab_range *r);
+int cli_parse_objective(const char *cmd, const char *s, int *objective);
+/* The stability report as text (want: the range to check, may be NULL) and as a JSON
+ * object. */
+void cli_stab_print(const qrh_material *m, const qrh_stab_report *r, const struct qrh_stab_range *want);
+void cli_stab_json(FILE *j, const qrh_stab_report *r, const struct qrh_stab_range *want);
+
+/* --out DIR as a transaction (staging directory, checked writes, inputs protected). */
+#define CLI_OUT_MAX 16
+typedef struct cli_outdir {
+  const char *cmd;
+  char dir[4096], stage[4160];
+  const char *const *inputs;
+  int ninputs, n, active, failed;
+  char name[CLI_OUT_MAX][48];
+} cli_outdir;
+int cli_out_begin(cli_outdir *o, const char *cmd, const char *dir, const char *const *inputs,
+                  int ninputs);
+FILE *cli_out_open(cli_outdir *o, const char *name);            /* NULL: failed (message) */
+int cli_out_close(cli_outdir *o, FILE *f, const char *name);    /* 0, or -1 (message) */
+void cli_out_add(cli_outdir *o, const char *name);              /* a file made in stage */
+int cli_out_gnuplot(cli_outdir *o, const char *script, const char *const *svgs, int nsvg);
+int cli_out_commit(cli_outdir *o); /* 0, or 2 (message; nothing or exactly what is listed) */
+void cli_out_abort(cli_outdir *o);
+
+/* The problem's material at p (setup + volumetric choice). */
+int cli_fit_material(const qrh_fit_problem *pb, const double *p, qrh_material *m, qrh_error *err);
+/* Worst-mode R^2 of a result (min over the given modes). */
+double cli_worst_r2(const qrh_fit_result *r);
+/* Orientation spread of a QR model: printed (j = NULL) or as a JSON object. */
+void cli_orientation(const qrh_material *m, const qrh_fit_data *const data[3], FILE *j);
+
+#endif

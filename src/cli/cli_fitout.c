@@ -1,0 +1,464 @@
+/* cli_fitout.c - what `qrhyper fit` and `qrhyper discover` share: the *USER MATERIAL block
+ * through `qrhyper props` (the one printing path), valid JSON (non-finite numbers as null,
+ * strings escaped and UTF-8-checked), the stability report, options (--stability,
+ * --objective) and the output directory written as a transaction: every file goes to a
+ * staging directory inside --out DIR, every write and close is checked, an output that
+ * is one of the input files is refused, and only when all files are complete are they
+ * renamed into DIR; "wrote" lists exactly the files that were renamed. */
+#define _GNU_SOURCE /* __fpurge */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdio_ext.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli_fit.h"
+
+extern char **environ;
+
+/* ---- JSON ------------------------------------------------------------------------- */
+
+void cli_json_num(FILE *f, double x) {
+  if (isfinite(x)) fprintf(f, "%.17g", x);
+  else fputs("null", f);
+}
+
+/* Length of a valid UTF-8 sequence at s (1..4), 0 when invalid. */
+static int utf8_len(const unsigned char *s) {
+  if (s[0] < 0x80) return 1;
+  int n = (s[0] & 0xE0) == 0xC0 ? 2 : (s[0] & 0xF0) == 0xE0 ? 3 : (s[0] & 0xF8) == 0xF0 ? 4 : 0;
+  if (n == 0 || (n == 2 && s[0] < 0xC2) || (n == 4 && s[0] > 0xF4)) return 0;
+  for (int k = 1; k < n; k++)
+    if ((s[k] & 0xC0) != 0x80) return 0;
+  if (n == 3 && s[0] == 0xE0 && s[1] < 0xA0) return 0;         /* overlong */
+  if (n == 3 && s[0] == 0xED && s[1] >= 0xA0) return 0;         /* surrogates */
+  if (n == 4 && s[0] == 0xF0 && s[1] < 0x90) return 0;          /* overlong */
+  if (n == 4 && s[0] == 0xF4 && s[1] >= 0x90) return 0;         /* > U+10FFFF */
+  return n;
+}
+
+int cli_utf8_valid(const char *s) {
+  for (const unsigned char *p = (const unsigned char *)s; p && *p;) {
+    int n = utf8_len(p);
+    if (!n) return 0;
+    p += n;
+  }
+  return 1;
+}
+
+/* A JSON string: quotes, backslashes and control characters escaped; bytes that are not
+ * valid UTF-8 become U+FFFD (so the file always parses; cli_utf8_valid tells the caller). */
+void cli_json_str(FILE *f, const char *s) {
+  fputc('"', f);
+  for (const unsigned char *p = (const unsigned char *)s; p && *p;) {
+    int n = utf8_len(p);
+    if (!n) {
+      fputs("\\ufffd", f);
+      p++;
+      continue;
+    }
+    if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
+    else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
+    else fwrite(p, 1, (size_t)n, f);
+    p += n;
+  }
+  fputc('"', f);
+}
+
+/* ---- the *USER MATERIAL block (qrhyper props) ------------------------------------- */
+
+static void props_argv(const qrh_material *m, const char *matname, char *pbuf, size_t plen,
+                       char **av, int *ac) {
+  pbuf[0] = '\0';
+  for (int j = 0; j < m->nparam; j++) {
+    size_t n = strlen(pbuf);
+    snprintf(pbuf + n, plen - n, "%s%.17g", j ? "," : "", m->p[j]);
+  }
+  int k = 0;
+  av[k++] = "props";
+  av[k++] = "--model", av[k++] = (char *)qrh_model_name(m->type);
+  av[k++] = "--case", av[k++] = (char *)m->kase->id;
+  av[k++] = "--params", av[k++] = pbuf;
+  av[k++] = "--vol", av[k++] = (char *)qrh_vol_name(m->vol);
+  if (matname) av[k++] = "--name", av[k++] = (char *)matname;
+  av[k] = NULL;
+  *ac = k;
+}
+
+int cli_props_block(const qrh_material *m, const char *matname, FILE *to) {
+  char pbuf[QRH_MAX_PARAMS * 26 + 8];
+  char *av[16];
+  int ac;
+  props_argv(m, matname, pbuf, sizeof pbuf, av, &ac);
+  if (!to) return cli_props(ac, av);
+  /* cli_props prints to stdout: point stdout at the file for the call */
+  if (fflush(stdout) != 0 || fflush(to) != 0) return -1;
+  int saved = dup(STDOUT_FILENO);
+  if (saved < 0) return -1;
+  if (dup2(fileno(to), STDOUT_FILENO) < 0) {
+    close(saved);
+    return -1;
+  }
+  int rc = cli_props(ac, av);
+  int bad = fflush(stdout) != 0 || ferror(stdout);
+  if (bad) __fpurge(stdout); /* nothing meant for the file may reach the terminal */
+  clearerr(stdout);
+  dup2(saved, STDOUT_FILENO);
+  close(saved);
+  return rc == 0 && !bad ? 0 : -1;
+}
+
+/* ---- options ---------------------------------------------------------------------- */
+
+/* Data range of the given curves: stretch [lo, hi] and shear amount. */
+static void data_range(const qrh_fit_data *const data[3], double *lo, double *hi, double *g) {
+  *lo = 1, *hi = 1, *g = 0;
+  for (int md = 0; md < 3; md++) {
+    const qrh_fit_data *d = data[md];
+    for (int i = 0; d && i < d->n; i++) {
+      if (md == QRH_FIT_SHEAR) *g = fmax(*g, fabs(d->x[i]));
+      else *lo = fmin(*lo, d->x[i]), *hi = fmax(*hi, d->x[i]);
+    }
+  }
+}
+
+void cli_stab_twice(const qrh_fit_data *const data[3], struct qrh_stab_range *r) {
+  double lo, hi, g;
+  data_range(data, &lo, &hi, &g);
+  r->lmin = 1 - 2 * (1 - lo), r->lmax = 1 + 2 * (hi - 1), r->gmax = 2 * g;
+  if (r->lmin < 0.05) r->lmin = 0.05;
+  if (r->lmax < 1) r->lmax = 1;
+  if (r->gmax <= 0) r->gmax = 0;
+}
+
+int cli_parse_stability(const char *cmd, const char *s, const qrh_fit_data *const data[3],
+                        int *on, struct qrh_stab_range *r) {
+  cli_stab_twice(data, r);
+  *on = 1;
+  if (!s || strcmp(s, "auto") == 0) return 0;
+  if (strcmp(s, "none") == 0) {
+    *on = 0;
+    return 0;
+  }
+  char buf[128];
+  if (strlen(s) >= sizeof buf) return cli_fail(cmd, "--stability: '%s' too long", s);
+  strcpy(buf, s);
+  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    char *end;
+    if (strncmp(tok, "lambda=", 7) == 0) {
+      double a = strtod(tok + 7, &end), b;
+      if (*end != ':') return cli_fail(cmd, "--stability: '%s' is not lambda=MIN:MAX", tok);
+      b = strtod(end + 1, &end);
+      if (*end || !(a > 0 && a <= 1 && b >= 1 && isfinite(b)))
+        return cli_fail(cmd, "--stability: '%s': need 0 < MIN <= 1 <= MAX (stretch)", tok);
+      r->lmin = a, r->lmax = b;
+    } else if (strncmp(tok, "gamma=", 6) == 0) {
+      double g = strtod(tok + 6, &end);
+      if (*end || !(g >= 0 && isfinite(g)))
+        return cli_fail(cmd, "--stability: '%s': need gamma >= 0 (amount of shear)", tok);
+      r->gmax = g;
+    } else {
+      return cli_fail(cmd, "--stability: '%s' is not lambda=MIN:MAX or gamma=MAX (or none, auto)", tok);
+    }
+  }
+  return 0;
+}
+
+int cli_parse_objective(const char *cmd, const char *s, int *objective) {
+  if (!s || strcmp(s, "balanced") == 0) *objective = QRH_FIT_BALANCED;
+  else if (strcmp(s, "sse") == 0) *objective = QRH_FIT_SSE;
+  else return cli_fail(cmd, "--objective: '%s' is not balanced or sse", s);
+  return 0;
+}
+
+/* ---- stability report ------------------------------------------------------------- */
+
+static const char *const crit_name[3] = {"ell", "sym", "dru"};
+
+void cli_stab_print(const qrh_material *m, const qrh_stab_report *r,
+                    const struct qrh_stab_range *want) {
+  printf("stability (qrh_stability_report, %d states, %.2f s; ell: acoustic tensor positive "
+         "definite, sym: sym(DDSDDE) positive definite, dru: d sigma : d eps > 0 along the path):\n",
+         r->states, r->seconds);
+  printf("  path                 ell                  sym                  dru\n");
+  for (int p = 0; p < QRH_STAB_NPATHS; p++) {
+    const qrh_stab_path_result *q = &r->path[p];
+    printf("  %-19s", qrh_stab_path_name(p));
+    for (int c = 0; c < 3; c++) {
+      char b[40];
+      if (qrh_stab_path_is_shear(p)) snprintf(b, sizeof b, "g <= %.3g", q->hi[c]);
+      else snprintf(b, sizeof b, "[%.3g, %.3g]", q->lo[c], q->hi[c]);
+      printf("  %-19s", b);
+    }
+    printf("\n");
+  }
+  printf("  all paths: strongly elliptic for stretch [%.3g, %.3g] and shear amount <= %.3g "
+         "(sym(DDSDDE): [%.3g, %.3g], %.3g; Drucker: [%.3g, %.3g], %.3g)\n",
+         r->lmin[0], r->lmax[0], r->gmax[0], r->lmin[1], r->lmax[1], r->gmax[1], r->lmin[2],
+         r->lmax[2], r->gmax[2]);
+  if (want) {
+    int ok = r->lmin[0] <= want->lmin && r->lmax[0] >= want->lmax && r->gmax[0] >= want->gmax;
+    if (!ok)
+      printf("  WARNING: model %s is not strongly elliptic over stretch [%.3g, %.3g] and shear "
+             "<= %.3g (twice the data range): an impact simulation beyond [%.3g, %.3g], %.3g "
+             "is ill-posed (localization, mesh dependence); use --stability or a coupled model "
+             "(qr-coupled)\n",
+             qrh_model_name(m->type), want->lmin, want->lmax, want->gmax, r->lmin[0], r->lmax[0],
+             r->gmax[0]);
+    else
+      printf("  strongly elliptic over twice the data range (stretch [%.3g, %.3g], shear <= %.3g)\n",
+             want->lmin, want->lmax, want->gmax);
+  }
+}
+
+void cli_stab_json(FILE *j, const qrh_stab_report *r, const struct qrh_stab_range *want) {
+  fprintf(j, "{\"criteria\": {\"ell\": \"acoustic tensor positive definite\", \"sym\": "
+             "\"sym(DDSDDE) positive definite\", \"dru\": \"d sigma : d eps > 0 along the path\"}, "
+             "\"paths\": {");
+  for (int p = 0; p < QRH_STAB_NPATHS; p++) {
+    const qrh_stab_path_result *q = &r->path[p];
+    fprintf(j, "%s\n      \"%s\": {", p ? "," : "", qrh_stab_path_name(p));
+    for (int c = 0; c < 3; c++) {
+      fprintf(j, "%s\"%s\": [", c ? ", " : "", crit_name[c]);
+      cli_json_num(j, q->lo[c]);
+      fputs(", ", j);
+      cli_json_num(j, q->hi[c]);
+      fputc(']', j);
+    }
+    fputc('}', j);
+  }
+  fprintf(j, "},\n    \"all_paths\": {");
+  for (int c = 0; c < 3; c++) {
+    fprintf(j, "%s\"%s\": {\"lambda\": [", c ? ", " : "", crit_name[c]);
+    cli_json_num(j, r->lmin[c]);
+    fputs(", ", j);
+    cli_json_num(j, r->lmax[c]);
+    fputs("], \"gamma\": ", j);
+    cli_json_num(j, r->gmax[c]);
+    fputc('}', j);
+  }
+  fputc('}', j);
+  if (want) {
+    int ok = r->lmin[0] <= want->lmin && r->lmax[0] >= want->lmax && r->gmax[0] >= want->gmax;
+    fprintf(j, ", \"twice_data_range\": {\"lambda\": [%.17g, %.17g], \"gamma\": %.17g, "
+               "\"elliptic\": %s}",
+            want->lmin, want->lmax, want->gmax, ok ? "true" : "false");
+  }
+  fprintf(j, ", \"states\": %d}", r->states);
+}
+
+/* ---- the output directory as a transaction ---------------------------------------- */
+
+static int mkdir_p(const char *dir) {
+  char buf[4096];
+  if (strlen(dir) >= sizeof buf) return -1;
+  strcpy(buf, dir);
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+  struct stat st;
+  return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+int cli_out_begin(cli_outdir *o, const char *cmd, const char *dir, const char *const *inputs,
+                  int ninputs) {
+  memset(o, 0, sizeof o[0]);
+  o->cmd = cmd;
+  o->inputs = inputs;
+  o->ninputs = ninputs;
+  if (strlen(dir) > sizeof o->dir - 64) return cli_fail(cmd, "--out %s: path too long", dir);
+  snprintf(o->dir, sizeof o->dir, "%s", dir);
+  if (mkdir_p(dir)) return cli_fail(cmd, "--out %s: cannot create directory (%s)", dir, strerror(errno));
+  snprintf(o->stage, sizeof o->stage, "%s/.qrhyper-XXXXXX", dir);
+  if (!mkdtemp(o->stage)) return cli_fail(cmd, "--out %s: cannot create a staging directory (%s)", dir, strerror(errno));
+  o->active = 1;
+  return 0;
+}
+
+/* 1 when path names the same file as one of the inputs. */
+static int is_input(const cli_outdir *o, const char *path) {
+  struct stat a, b;
+  if (stat(path, &a) != 0) return 0;
+  for (int k = 0; k < o->ninputs; k++)
+    if (o->inputs[k] && stat(o->inputs[k], &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+      return 1;
+  return 0;
+}
+
+FILE *cli_out_open(cli_outdir *o, const char *name) {
+  if (!o->active || o->n >= CLI_OUT_MAX) return NULL;
+  char final[sizeof o->dir + 64];
+  snprintf(final, sizeof final, "%s/%s", o->dir, name);
+  if (is_input(o, final)) {
+    cli_fail(o->cmd, "--out %s: %s is one of the input files: refusing to overwrite it (choose "
+             "another --out directory)", o->dir, final);
+    o->failed = 1;
+    return NULL;
+  }
+  snprintf(o->name[o->n], sizeof o->name[0], "%s", name);
+  char path[sizeof o->stage + 64];
+  snprintf(path, sizeof path, "%s/%s", o->stage, name);
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    cli_fail(o->cmd, "cannot write %s (%s)", path, strerror(errno));
+    o->failed = 1;
+    return NULL;
+  }
+  o->n++;
+  return f;
+}
+
+int cli_out_close(cli_outdir *o, FILE *f, const char *name) {
+  int bad = fflush(f) != 0 || ferror(f);
+  int e = errno;
+  if (!bad && fsync(fileno(f)) != 0) bad = 1, e = errno;
+  if (fclose(f) != 0 && !bad) bad = 1, e = errno;
+  if (bad) {
+    cli_fail(o->cmd, "writing %s/%s failed (%s): nothing written to %s", o->dir, name, strerror(e), o->dir);
+    o->failed = 1;
+    return -1;
+  }
+  return 0;
+}
+
+void cli_out_add(cli_outdir *o, const char *name) {
+  if (o->n < CLI_OUT_MAX) snprintf(o->name[o->n++], sizeof o->name[0], "%s", name);
+}
+
+int cli_out_commit(cli_outdir *o) {
+  if (!o->active) return 0;
+  int rc = 0;
+  static char wrote[CLI_OUT_MAX * (4096 + 64)];
+  char replaced[1024] = "";
+  wrote[0] = '\0';
+  if (o->failed) rc = 2;
+  for (int k = 0; rc == 0 && k < o->n; k++) { /* refuse inputs first: nothing moved yet */
+    char final[sizeof o->dir + 64];
+    snprintf(final, sizeof final, "%s/%s", o->dir, o->name[k]);
+    if (is_input(o, final)) {
+      cli_fail(o->cmd, "--out %s: %s is one of the input files: refusing to overwrite it", o->dir, final);
+      rc = 2;
+    }
+  }
+  for (int k = 0; rc == 0 && k < o->n; k++) {
+    char from[sizeof o->stage + 64], to[sizeof o->dir + 64];
+    snprintf(from, sizeof from, "%s/%s", o->stage, o->name[k]);
+    snprintf(to, sizeof to, "%s/%s", o->dir, o->name[k]);
+    struct stat st;
+    int existed = stat(to, &st) == 0;
+    if (rename(from, to) != 0) {
+      cli_fail(o->cmd, "cannot move %s into %s (%s)%s%s", o->name[k], o->dir, strerror(errno),
+               wrote[0] ? "; already written: " : "", wrote);
+      rc = 2;
+      break;
+    }
+    size_t l = strlen(wrote);
+    snprintf(wrote + l, sizeof wrote - l, "%s%s/%s", l ? ", " : "", o->dir, o->name[k]);
+    if (existed) {
+      l = strlen(replaced);
+      snprintf(replaced + l, sizeof replaced - l, "%s%s", l ? ", " : "", o->name[k]);
+    }
+  }
+  /* remove what is left in the staging directory */
+  for (int k = 0; k < o->n; k++) {
+    char from[sizeof o->stage + 64];
+    snprintf(from, sizeof from, "%s/%s", o->stage, o->name[k]);
+    unlink(from);
+  }
+  rmdir(o->stage);
+  o->active = 0;
+  if (replaced[0]) fprintf(stderr, "qrhyper %s: note: replaced existing %s in %s\n", o->cmd, replaced, o->dir);
+  if (wrote[0]) printf("wrote %s\n", wrote);
+  return rc;
+}
+
+void cli_out_abort(cli_outdir *o) {
+  if (!o->active) return;
+  o->failed = 1;
+  for (int k = 0; k < o->n; k++) {
+    char from[sizeof o->stage + 64];
+    snprintf(from, sizeof from, "%s/%s", o->stage, o->name[k]);
+    unlink(from);
+  }
+  rmdir(o->stage);
+  o->active = 0;
+}
+
+/* gnuplot single-quoted string: '' stands for one quote. */
+void cli_gp_str(FILE *f, const char *s) {
+  fputc('\'', f);
+  for (; *s; s++) {
+    if (*s == '\'') fputc('\'', f);
+    fputc(*s, f);
+  }
+  fputc('\'', f);
+}
+
+/* Run gnuplot on the staged script (outputs relative to the staging directory); every
+ * SVG listed must then be complete (ends with "</svg>"). Returns 0 on success. */
+int cli_out_gnuplot(cli_outdir *o, const char *script, const char *const *svgs, int nsvg) {
+  char cd[sizeof o->stage + 16], path[sizeof o->stage + 64];
+  {
+    /* "cd 'STAGE'" with quotes doubled */
+    size_t k = 0;
+    cd[k++] = 'c', cd[k++] = 'd', cd[k++] = ' ', cd[k++] = '\'';
+    for (const char *s = o->stage; *s && k + 3 < sizeof cd; s++) {
+      if (*s == '\'') cd[k++] = '\'';
+      cd[k++] = *s;
+    }
+    cd[k++] = '\'', cd[k] = '\0';
+  }
+  snprintf(path, sizeof path, "%s/%s", o->stage, script);
+  pid_t pid;
+  char *argv[] = {"gnuplot", "-e", cd, path, NULL};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  int sp = posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (sp != 0) return -1;
+  int status;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  for (int k = 0; ok && k < nsvg; k++) {
+    snprintf(path, sizeof path, "%s/%s", o->stage, svgs[k]);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+      ok = 0;
+      break;
+    }
+    char tail[16] = "";
+    long len = 0;
+    if (fseek(f, 0, SEEK_END) == 0) len = ftell(f);
+    if (len > 8 && fseek(f, len - 8, SEEK_SET) == 0) {
+      size_t n = fread(tail, 1, 8, f);
+      tail[n] = '\0';
+    }
+    fclose(f);
+    if (!strstr(tail, "</svg>")) ok = 0;
+  }
+  if (!ok) { /* incomplete plots are not kept */
+    for (int k = 0; k < nsvg; k++) {
+      snprintf(path, sizeof path, "%s/%s", o->stage, svgs[k]);
+      unlink(path);
+    }
+    return -1;
+  }
+  for (int k = 0; k < nsvg; k++) cli_out_add(o, svgs[k]);
+  return 0;
+}
+
+int cli_fit_material(const qrh_fit_problem *pb, const double *p, qrh_material *m, qrh_error *err) {
+  int st = qrh_material_setup(m, pb->type, pb->kase, p, qrh_model_nparam(pb->type), err);
+  if (st == QRH_OK) st = qrh_material_set_vol(m, pb->vol, err);
+  return st;
+}
