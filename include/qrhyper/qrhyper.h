@@ -519,6 +519,52 @@ int qrh_fit_shear_response(const qrh_material *m, int dir, double g, unsigned lo
 int qrh_fit_axis_response(const qrh_material *m, const double n[3], double l, double *P,
                           qrh_error *err);
 
+/* ============================================================ model discovery */
+/* Non-negative least squares min |A x - b|, x >= 0 (Lawson-Hanson; the passive-set least-
+ * squares problems by LAPACK dgels, QR). A column-major m x n (copied), x n, rnorm = |A x - b|
+ * (may be NULL). Errors: ARG, NOCONV (iteration limit 3 n), LAPACK. */
+int qrh_nnls(int m, int n, const double *A, const double *b, double *x, double *rnorm,
+             qrh_error *err);
+
+/* Sparse discovery (qrhyper discover): for fixed exponents the energies of the QR-separable
+ * family (stretch terms 2mu/alpha^2 sum_i (l_i^alpha - 1), shear terms mu_s (exp(beta g^2)
+ * - 1)/(2 beta)) and of classical Ogden-N are linear in their moduli, so the dictionary
+ * columns are the responses of unit-modulus terms (through qrh_fit_response) over an alpha
+ * grid and a beta grid, rows scaled as the problem's objective. For k = 1..kmax stretch terms
+ * the best subset (exact NNLS on every k-subset: every modulus >= 0) is found, then polished
+ * by qrh_fit_run on the registry model with k terms (qr-separable, -2, -3; ogden-1, -2, -3;
+ * and, with the stability constraint, the coupled QR model qr-coupled, -2 with the same
+ * terms: it has the same aligned responses). */
+#define QRH_DISCOVER_MAXK 3
+enum { QRH_DISCOVER_QR = 0, QRH_DISCOVER_CLASSICAL = 1, QRH_DISCOVER_COUPLED = 2,
+       QRH_DISCOVER_NFAMILIES = 3 };
+typedef struct qrh_discover_problem {
+  qrh_fit_problem base; /* data, objective, weights, vol, stability constraint; type unused */
+  int kmax;             /* 1 .. QRH_DISCOVER_MAXK (default 2) */
+  double alpha_min, alpha_max, alpha_step; /* default -40, 40, 0.5 (alpha = 0 skipped) */
+  double beta_max, beta_step;              /* default 60, 0.5 (beta = 0: quadratic shear) */
+} qrh_discover_problem;
+void qrh_discover_problem_init(qrh_discover_problem *dp);
+
+typedef struct qrh_discover_candidate {
+  int family, k, ok;          /* ok: the polish succeeded */
+  const qrh_model_type *type; /* the registry model */
+  double dict_cost;           /* best-subset objective (fixed exponents) */
+  double dict_alpha[QRH_DISCOVER_MAXK], dict_mu[QRH_DISCOVER_MAXK], dict_beta, dict_mus;
+  qrh_fit_result fit;         /* the polished fit */
+  double worst_r2, aic, bic;  /* AIC = n ln(cost/n) + 2 q, BIC = n ln(cost/n) + q ln n,
+                                 q = free parameters */
+} qrh_discover_candidate;
+typedef struct qrh_discover_result {
+  int ncand;
+  qrh_discover_candidate cand[QRH_DISCOVER_NFAMILIES * QRH_DISCOVER_MAXK];
+  int recommended;   /* index into cand */
+  int nalpha, nbeta; /* dictionary sizes */
+  int nnls_support;  /* nonzero terms of the whole-dictionary NNLS (QR stretch terms) */
+  double dict_seconds, total_seconds;
+} qrh_discover_result;
+int qrh_discover_run(const qrh_discover_problem *dp, qrh_discover_result *res, qrh_error *err);
+
 /* ============================================================ stability [section 10] */
 /* First elasticity tensor A_iJkL = dP_iJ / dF_kL at F (P = F S): from the library's
  * 2nd Piola-Kirchhoff stress and material tangent, A = delta_ik S_JL + F_iI F_kK L_IJKL;

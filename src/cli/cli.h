@@ -54,6 +54,7 @@ int cli_models(int argc, char **argv);
 int cli_eval(int argc, char **argv);
 int cli_props(int argc, char **argv);
 int cli_fit(int argc, char **argv); /* src/cli/cli_fit.c */
+int cli_discover(int argc, char **argv); /* src/cli/cli_discover.c */
 int cli_bench(int argc, char **argv); /* bench/bench.c */
 int cli_verify(int argc, char **argv); /* verification/verify_common.c */
 

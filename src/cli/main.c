@@ -11,6 +11,7 @@ static const cli_command commands[] = {
     {"eval", cli_eval, "evaluate one material point, print JSON"},
     {"props", cli_props, "print a *USER MATERIAL block (UMAT PROPS) for Abaqus / CalculiX"},
     {"fit", cli_fit, "fit model parameters to tension/compression/shear data (LM)"},
+    {"discover", cli_discover, "sparse model discovery: best QR-separable / Ogden terms, stability"},
     {"bench", cli_bench, "per-point timing: ns per call vs a UMAT-style baseline"},
     {"verify", cli_verify, "verification drivers: triaxial, shear, cases, mixed FILE"},
     {"help", cli_help, "this list"},

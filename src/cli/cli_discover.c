@@ -1,0 +1,299 @@
+/* cli_discover.c - `qrhyper discover`: sparse, admissible model selection (qrh_discover_run)
+ * for the QR-separable family and classical Ogden-N on the data options of `qrhyper fit`;
+ * per term count the best model with worst-mode and per-mode R2, AIC/BIC and stability;
+ * QR vs classical side by side; the recommended model's report, *USER MATERIAL block
+ * (qrhyper props), fit.json (the keys of `qrhyper fit`) and plot; last line the R2 line of
+ * the recommended model. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_fit.h"
+
+static const char *const fam_name[3] = {"QR-separable", "classical Ogden", "QR-coupled"};
+
+int cli_discover(int argc, char **argv) {
+  static const char *const cmd = "discover";
+  static const char *const opts[] = {"--tension", "--compression", "--shear", "--weights",
+                                     "--objective", "--stability", "--max-terms", "--fix",
+                                     "--out", "--name", "--vol", NULL};
+  static const char *const flags[] = {"--no-plot", NULL};
+  if (cli_check_options(cmd, argc, argv, opts, flags)) return 2;
+  qrh_discover_problem dp;
+  qrh_discover_problem_init(&dp);
+  qrh_fit_problem *pb = &dp.base;
+  if (cli_parse_objective(cmd, cli_opt(argc, argv, "--objective"), &pb->objective)) return 2;
+  const char *ws = cli_opt(argc, argv, "--weights");
+  if (ws) {
+    int n = 0;
+    if (cli_parse_doubles(cmd, "--weights", ws, pb->weight, 3, &n)) return 2;
+    if (n != 3) return cli_fail(cmd, "--weights needs 3 values wt,wc,ws (got %d)", n);
+    for (int k = 0; k < 3; k++)
+      if (!(pb->weight[k] > 0)) return cli_fail(cmd, "--weights: weight %d = %g must be > 0", k + 1, pb->weight[k]);
+  }
+  const char *vs = cli_opt(argc, argv, "--vol");
+  if (vs && (pb->vol = qrh_vol_find(vs)) < 0)
+    return cli_fail(cmd, "--vol: unknown volumetric function '%s' (quadratic, log, simo)", vs);
+  const char *ks = cli_opt(argc, argv, "--max-terms");
+  if (ks) {
+    double v;
+    if (cli_parse_double(cmd, "--max-terms", ks, &v)) return 2;
+    if (v < 1 || v > QRH_DISCOVER_MAXK || v != floor(v))
+      return cli_fail(cmd, "--max-terms: %g is not an integer in [1, %d]", v, QRH_DISCOVER_MAXK);
+    dp.kmax = (int)v;
+  }
+  const char *fx = cli_opt(argc, argv, "--fix");
+  const int kj = qrh_model_nparam(pb->type) - 1;
+  if (fx) {
+    if (strncmp(fx, "kappa=", 6) != 0) return cli_fail(cmd, "--fix: only kappa=VALUE (the bulk modulus of the FE model) is accepted");
+    double v;
+    if (cli_parse_double(cmd, "--fix kappa", fx + 6, &v)) return 2;
+    qrh_error e;
+    if (qrh_param_check(qrh_model_param(pb->type, kj), v, &e)) return cli_fail(cmd, "--fix: %s", e.msg);
+    pb->fixed[kj] = 1, pb->fix_value[kj] = v;
+  }
+  static const char *const mode_opt[3] = {"--tension", "--compression", "--shear"};
+  const char *files[3];
+  qrh_fit_data data[3];
+  memset(data, 0, sizeof data);
+  int nmodes = 0, rc = 2;
+  qrh_error e;
+  for (int md = 0; md < 3; md++) {
+    files[md] = cli_opt(argc, argv, mode_opt[md]);
+    if (!files[md]) continue;
+    if (qrh_fit_data_read(files[md], md, &data[md], &e)) {
+      cli_fail(cmd, "%s: %s", mode_opt[md], e.msg);
+      goto done;
+    }
+    pb->data[md] = &data[md];
+    nmodes++;
+  }
+  if (!nmodes) {
+    cli_fail(cmd, "no data: give at least one of --tension, --compression, --shear FILE");
+    goto done;
+  }
+  if (cli_parse_stability(cmd, cli_opt(argc, argv, "--stability"), pb->data, &pb->stab_on, &pb->stab_range))
+    goto done;
+  struct qrh_stab_range twice;
+  cli_stab_twice(pb->data, &twice);
+  static qrh_discover_result res;
+  if (qrh_discover_run(&dp, &res, &e) != QRH_OK && res.ncand == 0) {
+    cli_fail(cmd, "%s", e.msg);
+    goto done;
+  }
+  printf("qrhyper discover: objective %s, dictionary %d stretch exponents alpha in [%g, %g] step "
+         "%g, %d shear exponents beta in [0, %g] step %g; best subsets of 1..%d stretch terms "
+         "(exact NNLS: every modulus >= 0), then polished (MINPACK lmder)%s\n",
+         qrh_fit_objective_name(pb->objective), res.nalpha, dp.alpha_min, dp.alpha_max, dp.alpha_step,
+         res.nbeta, dp.beta_max, dp.beta_step, dp.kmax,
+         pb->stab_on ? ", constrained strongly elliptic" : "");
+  if (pb->stab_on)
+    printf("stability constraint: stretch [%.3g, %.3g], shear <= %.3g (%s)\n", pb->stab_range.lmin,
+           pb->stab_range.lmax, pb->stab_range.gmax,
+           cli_opt(argc, argv, "--stability") ? "--stability" : "default: twice the data range");
+  printf("dictionary and best subsets: %.3f s; whole-dictionary NNLS of the QR stretch terms: %d "
+         "non-zero terms; total with polish: %.3f s\n",
+         res.dict_seconds, res.nnls_support, res.total_seconds);
+  printf("  family            k  model            worst R2  tension  compr.   shear    AIC      BIC      stable  terms\n");
+  for (int q = 0; q < res.ncand; q++) {
+    const qrh_discover_candidate *c = &res.cand[q];
+    printf("  %-16s  %d  %-15s  ", fam_name[c->family], c->k, c->type ? qrh_model_name(c->type) : "-");
+    if (!c->ok) {
+      printf("polish failed\n");
+      continue;
+    }
+    printf("%-8.4f  ", c->worst_r2);
+    for (int md = 0; md < 3; md++)
+      if (c->fit.npts[md]) printf("%-7.4f  ", c->fit.r2[md]);
+      else printf("%-7s  ", "-");
+    printf("%-7.1f  %-7.1f  %-6s ", c->aic, c->bic,
+           !pb->stab_on ? "-" : c->fit.stab_min_eig >= 0 ? "yes" : "NO");
+    const qrh_model_type *t = c->type;
+    for (int j = 0; j < qrh_model_nparam(t) - 1; j++)
+      printf(" %s=%.4g", qrh_model_param(t, j)->name, c->fit.p[j]);
+    printf("%s\n", q == res.recommended ? "   <- recommended" : "");
+  }
+  printf("QR vs classical at equal stretch-term count (worst-mode R2):\n");
+  for (int k = 1; k <= dp.kmax; k++) {
+    double w[3] = {NAN, NAN, NAN};
+    for (int q = 0; q < res.ncand; q++)
+      if (res.cand[q].k == k && res.cand[q].ok) w[res.cand[q].family] = res.cand[q].worst_r2;
+    printf("  %d term%s: QR-separable %.4f, classical Ogden %.4f", k, k == 1 ? " " : "s", w[0], w[1]);
+    if (pb->stab_on) printf(", QR-coupled %.4f", w[2]);
+    printf("\n");
+  }
+  if (res.recommended < 0) {
+    cli_fail(cmd, "%s", e.msg);
+    rc = 1;
+    goto done;
+  }
+  const qrh_discover_candidate *rec = &res.cand[res.recommended];
+  const qrh_model_type *t = rec->type;
+  qrh_material m;
+  qrh_fit_problem rp = *pb;
+  rp.type = t;
+  if (cli_fit_material(&rp, rec->fit.p, &m, &e)) {
+    cli_fail(cmd, "recommended parameters rejected: %s", e.msg);
+    goto done;
+  }
+  printf("recommended: %s (%s, %d stretch term%s), worst-mode R2 %.4f\n", qrh_model_name(t),
+         fam_name[rec->family], rec->k, rec->k == 1 ? "" : "s", rec->worst_r2);
+  for (int j = 0; j < qrh_model_nparam(t); j++)
+    printf("  %-8s = %-14.8g %s\n", qrh_model_param(t, j)->name, rec->fit.p[j], qrh_model_param(t, j)->unit);
+  qrh_stab_report srep;
+  int have_stab = qrh_stability_report(&m, &srep, NULL) == QRH_OK;
+  if (have_stab) cli_stab_print(&m, &srep, &twice);
+  if (qrh_model_uses_case(t)) cli_orientation(&m, pb->data, NULL);
+  const char *matname = cli_opt(argc, argv, "--name");
+  printf("*USER MATERIAL block (qrhyper props):\n");
+  fflush(stdout);
+  int have_block = cli_props_block(&m, matname, NULL) == 0;
+  const char *out = cli_opt(argc, argv, "--out");
+  rc = 0;
+  if (out) {
+    cli_outdir od;
+    if (cli_out_begin(&od, cmd, out, files, 3)) {
+      rc = 2;
+      goto line;
+    }
+    int ok = 1;
+    if (have_block) {
+      FILE *u = cli_out_open(&od, "umat_props.inp");
+      ok = u && cli_props_block(&m, matname, u) == 0;
+      if (u) ok = cli_out_close(&od, u, "umat_props.inp") == 0 && ok;
+    }
+    /* plot: data and the best model of every family and term count */
+    const char *svg[1] = {"discover.svg"};
+    int gp_ok = 0;
+    FILE *g = ok ? cli_out_open(&od, "discover.gp") : NULL;
+    if (g) {
+      fprintf(g, "# qrhyper discover: data and the best models (regenerate: cd DIR && gnuplot discover.gp)\n"
+                 "set terminal svg size 1200,400 dynamic enhanced font 'sans,11'\nset output 'discover.svg'\n"
+                 "set multiplot layout 1,3\nset grid\nset key top left\n");
+      for (int md = 0; md < 3; md++) {
+        const qrh_fit_data *d = pb->data[md];
+        if (!d) continue;
+        fprintf(g, "$d%d << EOD\n", md);
+        for (int i = 0; i < d->n; i++) fprintf(g, "%.10g %.10g\n", d->x[i], d->y[i]);
+        fprintf(g, "EOD\n");
+        for (int q = 0; q < res.ncand; q++) {
+          const qrh_discover_candidate *c = &res.cand[q];
+          if (!c->ok) continue;
+          qrh_material mc;
+          qrh_fit_problem cp = *pb;
+          cp.type = c->type;
+          if (cli_fit_material(&cp, c->fit.p, &mc, NULL)) continue;
+          fprintf(g, "$c%d_%d << EOD\n", md, q);
+          double lo = md == QRH_FIT_SHEAR ? 0 : 1, hi = lo;
+          for (int i = 0; i < d->n; i++) lo = fmin(lo, d->x[i]), hi = fmax(hi, d->x[i]);
+          for (int s = 0; s <= 60; s++) {
+            double x = lo + (hi - lo) * s / 60, P;
+            if (qrh_fit_response(&mc, md, x, 0, &P, NULL, NULL) == QRH_OK) fprintf(g, "%.10g %.10g\n", x, P);
+          }
+          fprintf(g, "EOD\n");
+        }
+        fprintf(g, "set title '%s'\nset xlabel '%s'\nset ylabel 'nominal stress [kPa]'\nplot $d%d with points pt 7 ps 0.6 title 'data'",
+                qrh_fit_mode_name(md), md == QRH_FIT_SHEAR ? "amount of shear" : "stretch", md);
+        for (int q = 0; q < res.ncand; q++)
+          if (res.cand[q].ok)
+            fprintf(g, ", $c%d_%d with lines lw %d title '%s'", md, q, q == res.recommended ? 3 : 1,
+                    qrh_model_name(res.cand[q].type));
+        fprintf(g, "\n");
+      }
+      fprintf(g, "unset multiplot\nunset output\n");
+      ok = cli_out_close(&od, g, "discover.gp") == 0;
+      if (ok && !cli_flag(argc, argv, "--no-plot")) gp_ok = cli_out_gnuplot(&od, "discover.gp", svg, 1) == 0;
+    }
+    FILE *j = ok ? cli_out_open(&od, "fit.json") : NULL;
+    if (j) {
+      fprintf(j, "{\n  \"model\": ");
+      cli_json_str(j, qrh_model_name(t));
+      fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", qrh_model_id(t));
+      cli_json_str(j, m.kase->id);
+      fprintf(j, ",\n  \"vol\": ");
+      cli_json_str(j, qrh_vol_name(m.vol));
+      fprintf(j, ",\n  \"objective\": ");
+      cli_json_str(j, qrh_fit_objective_name(pb->objective));
+      fprintf(j, ",\n  \"parameters\": [");
+      for (int k = 0; k < qrh_model_nparam(t); k++) {
+        fprintf(j, "%s\n    {\"name\": ", k ? "," : "");
+        cli_json_str(j, qrh_model_param(t, k)->name);
+        fprintf(j, ", \"unit\": ");
+        cli_json_str(j, qrh_model_param(t, k)->unit);
+        fprintf(j, ", \"value\": ");
+        cli_json_num(j, rec->fit.p[k]);
+        fprintf(j, ", \"state\": \"%s\", \"stderr\": ", rec->fit.state[k] == QRH_FIT_FREE ? "fitted" : rec->fit.state[k] == QRH_FIT_FIXED ? "fixed" : "held");
+        cli_json_num(j, rec->fit.state[k] == QRH_FIT_FREE ? rec->fit.stderr_p[k] : NAN);
+        fputc('}', j);
+      }
+      fprintf(j, "\n  ],\n  \"modes\": {");
+      for (int md = 0, c = 0; md < 3; md++) {
+        if (!pb->data[md]) continue;
+        fprintf(j, "%s\n    \"%s\": {\"file\": ", c++ ? "," : "", qrh_fit_mode_name(md));
+        cli_json_str(j, files[md]);
+        fprintf(j, ", \"n\": %d, \"weight\": %.17g, \"r2\": ", rec->fit.npts[md], pb->weight[md]);
+        cli_json_num(j, rec->fit.r2[md]);
+        fprintf(j, ", \"rmse\": ");
+        cli_json_num(j, rec->fit.rmse[md]);
+        fprintf(j, "}");
+      }
+      fprintf(j, "\n  },\n  \"stability\": ");
+      if (have_stab) cli_stab_json(j, &srep, &twice);
+      else fputs("null", j);
+      fprintf(j, ",\n  \"umat_props\": ");
+      double props[64];
+      int n = 0;
+      if (have_block && qrh_umat_props_encode(&m, QRH_UMAT_AUTO, props, 64, &n, NULL) == QRH_OK) cli_json_array(j, props, n);
+      else fputs("null", j);
+      fprintf(j, ",\n  \"r2\": {");
+      for (int md = 0, c = 0; md < 3; md++)
+        if (pb->data[md]) {
+          fprintf(j, "%s\"%s\": ", c++ ? ", " : "", qrh_fit_mode_name(md));
+          cli_json_num(j, rec->fit.r2[md]);
+        }
+      fprintf(j, "},\n  \"discover\": {\"dictionary_seconds\": %.6g, \"total_seconds\": %.6g, "
+                 "\"nalpha\": %d, \"nbeta\": %d, \"nnls_support\": %d, \"plot\": %s, \"candidates\": [",
+              res.dict_seconds, res.total_seconds, res.nalpha, res.nbeta, res.nnls_support,
+              gp_ok ? "\"discover.svg\"" : "null");
+      for (int q = 0; q < res.ncand; q++) {
+        const qrh_discover_candidate *c = &res.cand[q];
+        fprintf(j, "%s\n    {\"family\": \"%s\", \"k\": %d, \"model\": ", q ? "," : "", fam_name[c->family], c->k);
+        cli_json_str(j, c->type ? qrh_model_name(c->type) : "");
+        fprintf(j, ", \"ok\": %s, \"worst_r2\": ", c->ok ? "true" : "false");
+        cli_json_num(j, c->ok ? c->worst_r2 : NAN);
+        fprintf(j, ", \"r2\": [");
+        for (int md = 0; md < 3; md++) {
+          if (md) fputs(", ", j);
+          cli_json_num(j, c->ok && c->fit.npts[md] ? c->fit.r2[md] : NAN);
+        }
+        fprintf(j, "], \"aic\": ");
+        cli_json_num(j, c->ok ? c->aic : NAN);
+        fprintf(j, ", \"bic\": ");
+        cli_json_num(j, c->ok ? c->bic : NAN);
+        fprintf(j, ", \"stable\": %s, \"parameters\": ", !pb->stab_on || !c->ok ? "null" : c->fit.stab_min_eig >= 0 ? "true" : "false");
+        cli_json_array(j, c->fit.p, c->type ? qrh_model_nparam(c->type) : 0);
+        fprintf(j, "}");
+      }
+      fprintf(j, "\n  ]}\n}\n");
+      ok = cli_out_close(&od, j, "fit.json") == 0;
+    } else {
+      ok = 0;
+    }
+    if (!ok) {
+      cli_out_abort(&od);
+      rc = 2;
+    } else if (cli_out_commit(&od)) {
+      rc = 2;
+    }
+  }
+line:
+  printf("R2");
+  for (int md = 0; md < 3; md++) {
+    if (pb->data[md]) printf(" %s=%.4f", qrh_fit_mode_name(md), rec->fit.r2[md]);
+    else printf(" %s=-", qrh_fit_mode_name(md));
+  }
+  printf("\n");
+done:
+  for (int md = 0; md < 3; md++) qrh_fit_data_free(&data[md]);
+  return rc;
+}

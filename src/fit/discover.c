@@ -1,0 +1,448 @@
+/* discover.c - sparse, admissible model selection (qrhyper.h: qrh_nnls, qrh_discover_run).
+ *
+ * Dictionary: for fixed exponents the responses are linear in the moduli, so each column
+ * is the response of one unit-modulus term through qrh_fit_response (the UMAT's own code):
+ *   QR stretch term alpha   qr-separable (mu = 1, alpha) on the uniaxial rows; zero on the
+ *                           shear rows (aligned simple shear has l = 1: THEORY section 6)
+ *   QR shear term beta      qr-separable (mu_s = 1, beta) on the shear rows; zero on the
+ *                           uniaxial rows (aligned uniaxial has g = 0)
+ *   classical term alpha    ogden-1 (mu = 1, alpha) on every row
+ * with the rows scaled as the objective (balanced: 1 / sqrt(SS_tot,m / w_m)). Best subsets:
+ * every k-subset of stretch terms (QR: plus the best single shear term, an independent
+ * problem since the blocks do not overlap) by exact NNLS on the Gram matrix (every support
+ * of the subset solved, the best non-negative one kept), k <= 3. The whole-dictionary NNLS
+ * (Lawson-Hanson, qrh_nnls) is reported for comparison. Polish: qrh_fit_run from the best
+ * subset on the registry model with k terms. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fit_internal.h"
+
+extern void dgels_(const char *trans, const int *m, const int *n, const int *nrhs, double *a,
+                   const int *lda, double *b, const int *ldb, double *work, const int *lwork,
+                   int *info);
+
+/* ---- Lawson-Hanson NNLS ------------------------------------------------------------ */
+
+int qrh_nnls(int m, int n, const double *A, const double *b, double *x, double *rnorm,
+             qrh_error *err) {
+  if (m < 1 || n < 1 || !A || !b || !x) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_nnls: bad arguments");
+  int st = QRH_OK, np = 0;
+  int *P = calloc((size_t)n, sizeof(int)), *idx = malloc(sizeof(int) * (size_t)n);
+  double *w = malloc(sizeof(double) * (size_t)n), *r = malloc(sizeof(double) * (size_t)m);
+  double *Ap = malloc(sizeof(double) * (size_t)m * n), *z = malloc(sizeof(double) * (size_t)(m > n ? m : n));
+  double *work = malloc(sizeof(double) * (size_t)(m * n + 64 * (m + n)));
+  int lwork = m * n + 64 * (m + n);
+  if (!P || !idx || !w || !r || !Ap || !z || !work) {
+    st = qrhi_error_set(err, QRH_ERR_ARG, "qrh_nnls: out of memory");
+    goto out;
+  }
+  for (int j = 0; j < n; j++) x[j] = 0;
+  const double tol = 1e-12;
+  for (int outer = 0; outer < 3 * n + 3; outer++) {
+    /* r = b - A x, w = A^T r */
+    for (int i = 0; i < m; i++) r[i] = b[i];
+    for (int j = 0; j < n; j++)
+      if (x[j] != 0)
+        for (int i = 0; i < m; i++) r[i] -= A[(size_t)j * m + i] * x[j];
+    int jmax = -1;
+    double wmax = 0, anorm = 0;
+    for (int j = 0; j < n; j++) {
+      double s = 0, cn = 0;
+      for (int i = 0; i < m; i++) s += A[(size_t)j * m + i] * r[i], cn += A[(size_t)j * m + i] * A[(size_t)j * m + i];
+      w[j] = s;
+      anorm = fmax(anorm, sqrt(cn));
+      if (!P[j] && s > wmax) wmax = s, jmax = j;
+    }
+    double rn = 0;
+    for (int i = 0; i < m; i++) rn += r[i] * r[i];
+    if (jmax < 0 || wmax <= tol * anorm * sqrt(rn) || np >= m) break;
+    P[jmax] = 1;
+    np++;
+    for (int inner = 0; inner < 3 * n + 3; inner++) {
+      int k = 0;
+      for (int j = 0; j < n; j++)
+        if (P[j]) idx[k++] = j;
+      for (int c = 0; c < k; c++) memcpy(Ap + (size_t)c * m, A + (size_t)idx[c] * m, sizeof(double) * (size_t)m);
+      memcpy(z, b, sizeof(double) * (size_t)m);
+      int one = 1, info = 0, mm = m;
+      dgels_("N", &mm, &k, &one, Ap, &mm, z, &mm, work, &lwork, &info);
+      if (info != 0) {
+        st = qrhi_error_set(err, QRH_ERR_LAPACK, "qrh_nnls: dgels failed (%d)", info);
+        goto out;
+      }
+      int allpos = 1;
+      for (int c = 0; c < k; c++)
+        if (z[c] <= 0) allpos = 0;
+      if (allpos) {
+        for (int c = 0; c < k; c++) x[idx[c]] = z[c];
+        break;
+      }
+      /* step back to the boundary and move the zeroed variables out of P */
+      double alpha = HUGE_VAL;
+      for (int c = 0; c < k; c++)
+        if (z[c] <= 0) {
+          double a = x[idx[c]] / (x[idx[c]] - z[c]);
+          if (a < alpha) alpha = a;
+        }
+      for (int c = 0; c < k; c++) {
+        int j = idx[c];
+        x[j] += alpha * (z[c] - x[j]);
+        if (x[j] <= tol * fabs(z[c]) || x[j] <= 0) x[j] = 0, P[j] = 0, np--;
+      }
+    }
+  }
+  if (rnorm) {
+    double s = 0;
+    for (int i = 0; i < m; i++) {
+      double v = b[i];
+      for (int j = 0; j < n; j++) v -= A[(size_t)j * m + i] * x[j];
+      s += v * v;
+    }
+    *rnorm = sqrt(s);
+  }
+out:
+  free(P), free(idx), free(w), free(r), free(Ap), free(z), free(work);
+  return st;
+}
+
+/* ---- dictionary and subsets --------------------------------------------------------- */
+
+void qrh_discover_problem_init(qrh_discover_problem *dp) {
+  memset(dp, 0, sizeof *dp);
+  qrh_fit_problem_init(&dp->base, qrh_model_find("qr-separable"));
+  dp->kmax = 2;
+  dp->alpha_min = -40, dp->alpha_max = 40, dp->alpha_step = 0.5;
+  dp->beta_max = 60, dp->beta_step = 0.5;
+}
+
+typedef struct {
+  int n;          /* columns */
+  double *G, *c;  /* Gram n x n, A^T b */
+  double bb;
+} gram;
+
+static int gram_of(const double *A, const double *b, int m, int n, int r0, int r1, gram *g) {
+  g->n = n;
+  g->G = malloc(sizeof(double) * (size_t)n * n);
+  g->c = malloc(sizeof(double) * (size_t)n);
+  if (!g->G || !g->c) return -1;
+  g->bb = 0;
+  for (int i = r0; i < r1; i++) g->bb += b[i] * b[i];
+  for (int a = 0; a < n; a++) {
+    const double *ca = A + (size_t)a * m;
+    double s = 0;
+    for (int i = r0; i < r1; i++) s += ca[i] * b[i];
+    g->c[a] = s;
+    for (int q = a; q < n; q++) {
+      const double *cq = A + (size_t)q * m;
+      double t = 0;
+      for (int i = r0; i < r1; i++) t += ca[i] * cq[i];
+      g->G[(size_t)a * n + q] = g->G[(size_t)q * n + a] = t;
+    }
+  }
+  return 0;
+}
+
+/* Exact NNLS of a subset S (k <= 3) on the Gram system: the best support. Returns the
+ * cost |A x - b|^2, x over S (0 for inactive). */
+static double subset_nnls(const gram *g, const int *S, int k, double *x) {
+  double best = g->bb;
+  for (int t = 0; t < k; t++) x[t] = 0;
+  for (int mask = 1; mask < (1 << k); mask++) {
+    int T[3], nt = 0;
+    for (int t = 0; t < k; t++)
+      if (mask >> t & 1) T[nt++] = t;
+    double M[9], v[3];
+    for (int a = 0; a < nt; a++) {
+      v[a] = g->c[S[T[a]]];
+      for (int q = 0; q < nt; q++) M[3 * a + q] = g->G[(size_t)S[T[a]] * g->n + S[T[q]]];
+    }
+    /* Gaussian elimination with partial pivoting (nt <= 3) */
+    int okk = 1;
+    for (int col = 0; col < nt && okk; col++) {
+      int piv = col;
+      for (int r = col + 1; r < nt; r++)
+        if (fabs(M[3 * r + col]) > fabs(M[3 * piv + col])) piv = r;
+      if (!(fabs(M[3 * piv + col]) > 1e-300)) okk = 0;
+      if (!okk) break;
+      if (piv != col) {
+        for (int q = 0; q < nt; q++) {
+          double tmp = M[3 * col + q];
+          M[3 * col + q] = M[3 * piv + q], M[3 * piv + q] = tmp;
+        }
+        double tmp = v[col];
+        v[col] = v[piv], v[piv] = tmp;
+      }
+      for (int r = col + 1; r < nt; r++) {
+        double f = M[3 * r + col] / M[3 * col + col];
+        for (int q = col; q < nt; q++) M[3 * r + q] -= f * M[3 * col + q];
+        v[r] -= f * v[col];
+      }
+    }
+    if (!okk) continue;
+    double z[3];
+    for (int r = nt - 1; r >= 0; r--) {
+      double s = v[r];
+      for (int q = r + 1; q < nt; q++) s -= M[3 * r + q] * z[q];
+      z[r] = s / M[3 * r + r];
+    }
+    int pos = 1;
+    double cz = 0;
+    for (int a = 0; a < nt; a++) {
+      if (!(z[a] > 0)) pos = 0;
+      cz += z[a] * g->c[S[T[a]]];
+    }
+    if (!pos) continue;
+    double cost = g->bb - cz; /* at the LS solution: |r|^2 = b.b - x.A^T b */
+    if (cost < best) {
+      best = cost;
+      for (int t = 0; t < k; t++) x[t] = 0;
+      for (int a = 0; a < nt; a++) x[T[a]] = z[a];
+    }
+  }
+  return best;
+}
+
+/* Best k-subset over n columns (exhaustive). */
+static double best_subset(const gram *g, int k, int *Sbest, double *xbest) {
+  double best = HUGE_VAL;
+  int S[3];
+  double x[3];
+  if (k == 1) {
+    for (S[0] = 0; S[0] < g->n; S[0]++) {
+      double c = subset_nnls(g, S, 1, x);
+      if (c < best) best = c, Sbest[0] = S[0], xbest[0] = x[0];
+    }
+  } else if (k == 2) {
+    for (S[0] = 0; S[0] < g->n; S[0]++)
+      for (S[1] = S[0] + 1; S[1] < g->n; S[1]++) {
+        double c = subset_nnls(g, S, 2, x);
+        if (c < best) best = c, memcpy(Sbest, S, sizeof(int) * 2), memcpy(xbest, x, sizeof(double) * 2);
+      }
+  } else {
+    for (S[0] = 0; S[0] < g->n; S[0]++)
+      for (S[1] = S[0] + 1; S[1] < g->n; S[1]++)
+        for (S[2] = S[1] + 1; S[2] < g->n; S[2]++) {
+          double c = subset_nnls(g, S, 3, x);
+          if (c < best) best = c, memcpy(Sbest, S, sizeof(int) * 3), memcpy(xbest, x, sizeof(double) * 3);
+        }
+  }
+  return best;
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int unit_material(const char *name, const double *p, qrh_material *m) {
+  const qrh_model_type *t = qrh_model_find(name);
+  return t ? qrh_material_setup(m, t, NULL, p, qrh_model_nparam(t), NULL) : -1;
+}
+
+int qrh_discover_run(const qrh_discover_problem *dp, qrh_discover_result *res, qrh_error *err) {
+  if (!dp || !res) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_discover_run: NULL argument");
+  memset(res, 0, sizeof *res);
+  const qrh_fit_problem *pb = &dp->base;
+  if (dp->kmax < 1 || dp->kmax > QRH_DISCOVER_MAXK)
+    return qrhi_error_set(err, QRH_ERR_ARG, "discover: kmax = %d is not in [1, %d]", dp->kmax, QRH_DISCOVER_MAXK);
+  if (!(dp->alpha_step > 0) || !(dp->alpha_max > dp->alpha_min) || !(dp->beta_step > 0) || !(dp->beta_max >= 0))
+    return qrhi_error_set(err, QRH_ERR_ARG, "discover: bad exponent grid");
+  double t0 = now_s();
+  /* rows */
+  int m = 0, r_sh0 = 0;
+  double sdiv[3] = {0, 0, 0};
+  for (int md = 0; md < 3; md++) {
+    const qrh_fit_data *d = pb->data[md];
+    if (!d) continue;
+    if (md == QRH_FIT_SHEAR) r_sh0 = m;
+    m += d->n;
+    double mean = 0, sst = 0, s2 = 0;
+    for (int i = 0; i < d->n; i++) mean += d->y[i];
+    mean /= d->n;
+    for (int i = 0; i < d->n; i++) sst += (d->y[i] - mean) * (d->y[i] - mean), s2 += d->y[i] * d->y[i];
+    double D = pb->objective == QRH_FIT_BALANCED ? (sst > 1e-28 * s2 ? sst : s2 > 0 ? s2 : 1.0) : 1.0;
+    sdiv[md] = sqrt(D / pb->weight[md]);
+  }
+  if (!pb->data[QRH_FIT_SHEAR]) r_sh0 = m;
+  if (m == 0) return qrhi_error_set(err, QRH_ERR_ARG, "discover: no data");
+  int na = 0, nb = 0;
+  double alphas[512], betas[512];
+  for (double a = dp->alpha_min; a <= dp->alpha_max + 1e-9 && na < 512; a += dp->alpha_step)
+    if (fabs(a) > 1e-9) alphas[na++] = a;
+  for (double bta = 0; bta <= dp->beta_max + 1e-9 && nb < 512; bta += dp->beta_step) betas[nb++] = bta;
+  res->nalpha = na, res->nbeta = nb;
+  double *b = malloc(sizeof(double) * (size_t)m);
+  double *Aq = malloc(sizeof(double) * (size_t)m * na), *Ab = malloc(sizeof(double) * (size_t)m * nb);
+  double *Ac = malloc(sizeof(double) * (size_t)m * na);
+  gram gq = {0}, gb = {0}, gc = {0};
+  int st = QRH_OK;
+  if (!b || !Aq || !Ab || !Ac) {
+    st = qrhi_error_set(err, QRH_ERR_ARG, "discover: out of memory");
+    goto out;
+  }
+  {
+    int i = 0;
+    for (int md = 0; md < 3; md++) {
+      const qrh_fit_data *d = pb->data[md];
+      for (int q = 0; d && q < d->n; q++, i++) b[i] = d->y[q] / sdiv[md];
+    }
+  }
+  for (int a = 0; a < na; a++) {
+    qrh_material mq, mc;
+    const double pq[5] = {1.0, alphas[a], 1.0, 0.0, 1000.0}, pc[3] = {1.0, alphas[a], 1000.0};
+    if (unit_material("qr-separable", pq, &mq) || unit_material("ogden-1", pc, &mc)) {
+      st = qrhi_error_set(err, QRH_ERR_ARG, "discover: unit materials unavailable");
+      goto out;
+    }
+    int i = 0;
+    for (int md = 0; md < 3; md++) {
+      const qrh_fit_data *d = pb->data[md];
+      for (int q = 0; d && q < d->n; q++, i++) {
+        double P;
+        Aq[(size_t)a * m + i] = 0;
+        if (md != QRH_FIT_SHEAR) {
+          st = qrh_fit_response(&mq, md, d->x[q], 0, &P, NULL, err);
+          if (st != QRH_OK) goto out;
+          Aq[(size_t)a * m + i] = P / sdiv[md];
+        }
+        st = qrh_fit_response(&mc, md, d->x[q], 0, &P, NULL, err);
+        if (st != QRH_OK) goto out;
+        Ac[(size_t)a * m + i] = P / sdiv[md];
+      }
+    }
+  }
+  for (int k = 0; k < nb; k++) {
+    qrh_material mb;
+    const double pq[5] = {1.0, -2.0, 1.0, betas[k], 1000.0};
+    if (unit_material("qr-separable", pq, &mb)) {
+      st = qrhi_error_set(err, QRH_ERR_ARG, "discover: unit materials unavailable");
+      goto out;
+    }
+    int i = 0;
+    for (int md = 0; md < 3; md++) {
+      const qrh_fit_data *d = pb->data[md];
+      for (int q = 0; d && q < d->n; q++, i++) {
+        double P = 0;
+        if (md == QRH_FIT_SHEAR) {
+          st = qrh_fit_response(&mb, md, d->x[q], 0, &P, NULL, err);
+          if (st != QRH_OK) goto out;
+        }
+        Ab[(size_t)k * m + i] = P / (sdiv[md] > 0 ? sdiv[md] : 1);
+      }
+    }
+  }
+  if (gram_of(Aq, b, m, na, 0, r_sh0, &gq) || gram_of(Ab, b, m, nb, r_sh0, m, &gb) ||
+      gram_of(Ac, b, m, na, 0, m, &gc)) {
+    st = qrhi_error_set(err, QRH_ERR_ARG, "discover: out of memory");
+    goto out;
+  }
+  /* whole-dictionary NNLS of the QR stretch block (uniaxial rows) */
+  if (r_sh0 > 0) {
+    double *xq = malloc(sizeof(double) * (size_t)na), *Au = malloc(sizeof(double) * (size_t)r_sh0 * na);
+    if (xq && Au) {
+      for (int a = 0; a < na; a++) memcpy(Au + (size_t)a * r_sh0, Aq + (size_t)a * m, sizeof(double) * (size_t)r_sh0);
+      if (qrh_nnls(r_sh0, na, Au, b, xq, NULL, NULL) == QRH_OK)
+        for (int a = 0; a < na; a++) res->nnls_support += xq[a] > 0;
+    }
+    free(xq), free(Au);
+  }
+  /* best shear term (QR) */
+  int Sb[3] = {0, 0, 0};
+  double xb[3] = {0, 0, 0}, cb = gb.bb;
+  if (r_sh0 < m) cb = best_subset(&gb, 1, Sb, xb);
+  for (int fam = 0; fam < 2; fam++)
+    for (int k = 1; k <= dp->kmax; k++) {
+      qrh_discover_candidate *c = &res->cand[res->ncand++];
+      c->family = fam, c->k = k;
+      int S[3] = {0, 0, 0};
+      double x[3] = {0, 0, 0};
+      if (fam == QRH_DISCOVER_QR) c->dict_cost = (r_sh0 > 0 ? best_subset(&gq, k, S, x) : 0) + cb;
+      else c->dict_cost = best_subset(&gc, k, S, x);
+      for (int t = 0; t < k; t++) c->dict_alpha[t] = alphas[S[t]], c->dict_mu[t] = x[t];
+      c->dict_beta = betas[Sb[0]], c->dict_mus = xb[0];
+    }
+  res->dict_seconds = now_s() - t0;
+  /* coupled candidates: the QR terms on qr-coupled(-2) */
+  if (pb->stab_on) {
+    const int nq = res->ncand;
+    for (int q = 0; q < nq; q++) {
+      if (res->cand[q].family != QRH_DISCOVER_QR || res->cand[q].k > 2) continue;
+      qrh_discover_candidate *c = &res->cand[res->ncand++];
+      *c = res->cand[q];
+      c->family = QRH_DISCOVER_COUPLED;
+    }
+  }
+  /* polish */
+  static const char *const names[3][3] = {{"qr-separable", "qr-separable-2", "qr-separable-3"},
+                                          {"ogden-1", "ogden-2", "ogden-3"},
+                                          {"qr-coupled", "qr-coupled-2", NULL}};
+  int ntot = 0;
+  for (int md = 0; md < 3; md++) ntot += pb->data[md] ? pb->data[md]->n : 0;
+  for (int q = 0; q < res->ncand; q++) {
+    qrh_discover_candidate *c = &res->cand[q];
+    c->type = qrh_model_find(names[c->family][c->k - 1]);
+    if (!c->type) continue;
+    qrh_fit_problem fp = *pb;
+    fp.type = c->type;
+    fp.nstarts = 1;
+    const int np = qrh_model_nparam(c->type);
+    double mx = 0;
+    for (int t = 0; t < c->k; t++) mx = fmax(mx, c->dict_mu[t]);
+    for (int t = 0; t < c->k; t++) {
+      fp.has_start[2 * t] = 1, fp.start[2 * t] = c->dict_mu[t] > 0 ? c->dict_mu[t] : 1e-6 * (mx > 0 ? mx : 1);
+      fp.has_start[2 * t + 1] = 1, fp.start[2 * t + 1] = c->dict_alpha[t];
+    }
+    if (c->family != QRH_DISCOVER_CLASSICAL && pb->data[QRH_FIT_SHEAR]) {
+      fp.has_start[2 * c->k] = 1, fp.start[2 * c->k] = c->dict_mus > 0 ? c->dict_mus : 1e-6;
+      fp.has_start[2 * c->k + 1] = 1, fp.start[2 * c->k + 1] = c->dict_beta;
+    }
+    for (int j = 0; j < np; j++)
+      if (fp.fixed[j]) fp.has_start[j] = 0;
+    /* the base problem's fixed values are by name (kappa): keep only kappa's */
+    for (int j = 0; j < np; j++) fp.fixed[j] = 0;
+    const int kj = np - 1;
+    fp.fixed[kj] = pb->fixed[qrh_model_nparam(pb->type) - 1];
+    fp.fix_value[kj] = pb->fix_value[qrh_model_nparam(pb->type) - 1];
+    fp.has_start[kj] = 0;
+    qrh_error e2;
+    c->ok = qrh_fit_run(&fp, &c->fit, &e2) == QRH_OK;
+    if (!c->ok) continue;
+    c->worst_r2 = HUGE_VAL;
+    for (int md = 0; md < 3; md++)
+      if (c->fit.npts[md] && c->fit.r2[md] < c->worst_r2) c->worst_r2 = c->fit.r2[md];
+    const double cost = fmax(c->fit.cost, 1e-300);
+    c->aic = ntot * log(cost / ntot) + 2.0 * c->fit.nfree;
+    c->bic = ntot * log(cost / ntot) + c->fit.nfree * log((double)ntot);
+  }
+  /* recommendation: stable (when constrained) and converged, highest worst-mode R2; a
+   * smaller model within 0.002 wins */
+  res->recommended = -1;
+  for (int q = 0; q < res->ncand; q++) {
+    const qrh_discover_candidate *c = &res->cand[q];
+    if (!c->ok || !c->fit.converged) continue;
+    if (pb->stab_on && !(c->fit.stab_min_eig >= 0)) continue;
+    if (res->recommended < 0) {
+      res->recommended = q;
+      continue;
+    }
+    const qrh_discover_candidate *r = &res->cand[res->recommended];
+    int fewer = c->fit.nfree < r->fit.nfree, more = c->fit.nfree > r->fit.nfree;
+    if ((fewer && c->worst_r2 >= r->worst_r2 - 0.002) || (!fewer && !more && c->worst_r2 > r->worst_r2) ||
+        (more && c->worst_r2 > r->worst_r2 + 0.002))
+      res->recommended = q;
+  }
+  if (res->recommended < 0)
+    st = qrhi_error_set(err, QRH_ERR_NOCONV, "discover: no candidate converged%s",
+                        pb->stab_on ? " and met the stability constraint" : "");
+out:
+  free(b), free(Aq), free(Ab), free(Ac);
+  free(gq.G), free(gq.c), free(gb.G), free(gb.c), free(gc.G), free(gc.c);
+  res->total_seconds = now_s() - t0;
+  return st;
+}
