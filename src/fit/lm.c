@@ -52,6 +52,7 @@ typedef struct {
   xform xf[QRH_MAX_PARAMS]; /* per parameter index */
   double sdiv[QRH_FIT_NMODES]; /* residual divisor per mode */
   double S;                    /* modulus scale of the data (stress unit) */
+  double ynorm;                /* |y| in the objective's scaling (round-off floor of |r|) */
   double *r, *Jm;              /* work arrays (mtot, mtot x np) */
   double last_norm;            /* |r| of the last successful evaluation */
   int nfail;                   /* rejected (inadmissible / non-evaluable) trial points */
@@ -289,7 +290,8 @@ static int lm_run(lm_ctx *c, double *u, lm_out *o) {
 static double kkt_measure(lm_ctx *c, const double *p) {
   if (residuals(c, p, NULL, c->r, c->Jm, 1, NULL) != QRH_OK) return HUGE_VAL;
   double rn = sqrt(sumsq(c->r, c->mtot)), worst = 0, cmax = 0;
-  if (rn == 0) return 0;
+  /* an exact fit: the residuals are round-off and carry no direction */
+  if (rn <= 1e-9 * c->ynorm) return 0;
   double cns[QRH_MAX_PARAMS];
   for (int k = 0; k < c->nf; k++) { /* relative sensitivities |dr/dp_j| max(|p_j|, s_j) */
     const int j = c->idx[k];
@@ -415,6 +417,10 @@ int qrh_fit_run(const qrh_fit_problem *pb, qrh_fit_result *res, qrh_error *err) 
     }
   if (c.mdata == 0) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_run: no data (give at least one mode)");
   objective_scales(pb, c.sdiv);
+  for (int md = 0; md < QRH_FIT_NMODES; md++)
+    for (int i = 0; pb->data[md] && i < pb->data[md]->n; i++)
+      c.ynorm += (pb->data[md]->y[i] / c.sdiv[md]) * (pb->data[md]->y[i] / c.sdiv[md]);
+  c.ynorm = sqrt(c.ynorm);
   memcpy(res->scale, c.sdiv, sizeof c.sdiv);
   c.S = data_modulus(pb);
   c.mtot = c.mdata;

@@ -1,0 +1,455 @@
+/* test_calibration.c - issue 15: the first elasticity tensor against finite differences of
+ * P, the acoustic-tensor minimum against brute-force sampling, the stability states of the
+ * issue (qr-separable loses ellipticity, ogden-1 and qr-coupled do not), the balanced
+ * objective, the hostile-user defects of the fitter (Yeoh in Pa, extreme starts), NNLS
+ * against exhaustive supports, the linearized uncertainty, discover on the cortex data, and
+ * the CLI's output safety (valid JSON, full disk, inputs never overwritten). Data:
+ * verification/data/brain (tests run from the repository root). */
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "qrh_test.h"
+#include "qrh_internal.h"
+
+#define DATA_DIR "verification/data/brain"
+static const char *const mode_name[3] = {"tension", "compression", "shear"};
+
+static void load_region(const char *region, qrh_fit_data d[3]) {
+  for (int md = 0; md < 3; md++) {
+    char path[256];
+    qrh_error e;
+    snprintf(path, sizeof path, DATA_DIR "/%s_%s.csv", region, mode_name[md]);
+    assert_int_equal(qrh_fit_data_read(path, md, &d[md], &e), QRH_OK);
+  }
+}
+
+static void material(qrh_material *m, const char *name, const double *p) {
+  qrh_error e;
+  const qrh_model_type *t = qrh_model_find(name);
+  assert_non_null(t);
+  int st = qrh_material_init(m, name, NULL, p, qrh_model_nparam(t), &e);
+  if (st) print_error("%s\n", e.msg);
+  assert_int_equal(st, QRH_OK);
+}
+
+/* ---- A = dP/dF against central differences of P --------------------------------------- */
+static void test_first_elasticity_fd(void **state) {
+  (void)state;
+  static const char *models[] = {"qr-separable", "qr-coupled", "qr-coupled-2", "ogden-1", "neo-hookean"};
+  qrh_rng rng = {0xa11ce5u};
+  double worst = 0;
+  for (int v = 0; v < 5; v++) {
+    const qrh_model_type *t = qrh_model_find(models[v]);
+    double p[QRH_MAX_PARAMS];
+    for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
+    qrh_material m;
+    material(&m, models[v], p);
+    for (int s = 0; s < 4; s++) {
+      double F[9], P[9], A[81];
+      qrh_rng_deformation(&rng, 0.85, 1.15, F);
+      qrh_error e;
+      assert_int_equal(qrh_first_elasticity(&m, F, P, A, &e), QRH_OK);
+      double amax = 0;
+      for (int k = 0; k < 81; k++) amax = fmax(amax, fabs(A[k]));
+      for (int kl = 0; kl < 9; kl++) {
+        const double h = 1e-6;
+        double Fp[9], Fm[9], Pp[9], Pm[9], Ad[81];
+        memcpy(Fp, F, sizeof Fp), memcpy(Fm, F, sizeof Fm);
+        Fp[kl] += h, Fm[kl] -= h;
+        assert_int_equal(qrh_first_elasticity(&m, Fp, Pp, Ad, &e), QRH_OK);
+        assert_int_equal(qrh_first_elasticity(&m, Fm, Pm, Ad, &e), QRH_OK);
+        for (int iJ = 0; iJ < 9; iJ++) {
+          double fd = (Pp[iJ] - Pm[iJ]) / (2 * h), an = A[9 * iJ + kl];
+          qrh_assert_close(an, fd, 1e-6, 1e-7 * amax, "%s dP%d/dF%d", models[v], iJ, kl);
+          worst = fmax(worst, fabs(an - fd) / amax);
+        }
+      }
+    }
+  }
+  qrh_report("calib_first_elasticity_vs_fd_worst_rel", worst);
+}
+
+/* ---- acoustic tensor minimum vs brute force -------------------------------------------- */
+static double brute_min(const qrh_material *m, const double F[9]) {
+  double A[81];
+  assert_int_equal(qrh_first_elasticity(m, F, NULL, A, NULL), QRH_OK);
+  double best = HUGE_VAL;
+  const int n = 40000;
+  for (int k = 0; k < n; k++) { /* Fibonacci sphere, then the smallest eigenvalue by dsyev */
+    double z = 1 - (k + 0.5) / n, r = sqrt(1 - z * z), t = 2.399963229728653 * k;
+    double N[3] = {r * cos(t), r * sin(t), z}, Q[9];
+    for (int i = 0; i < 3; i++)
+      for (int q = 0; q < 3; q++) {
+        double s = 0;
+        for (int J = 0; J < 3; J++)
+          for (int L = 0; L < 3; L++) s += A[27 * i + 9 * J + 3 * q + L] * N[J] * N[L];
+        Q[3 * i + q] = s;
+      }
+    /* smallest eigenvalue: power iteration on (c I - Q) would do; use the 3x3 closed form */
+    double a = Q[0], b = Q[4], c = Q[8], d = 0.5 * (Q[1] + Q[3]), e = 0.5 * (Q[2] + Q[6]), f = 0.5 * (Q[5] + Q[7]);
+    double p1 = d * d + e * e + f * f, qm = (a + b + c) / 3;
+    double p2 = (a - qm) * (a - qm) + (b - qm) * (b - qm) + (c - qm) * (c - qm) + 2 * p1, p = sqrt(p2 / 6);
+    double ev = qm;
+    if (p > 0) {
+      double B[9] = {(a - qm) / p, d / p, e / p, d / p, (b - qm) / p, f / p, e / p, f / p, (c - qm) / p};
+      double det = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) + B[2] * (B[3] * B[7] - B[4] * B[6]);
+      double rr = fmax(-1, fmin(1, det / 2));
+      ev = qm + 2 * p * cos(acos(rr) / 3 + 2.0943951023931957);
+    }
+    best = fmin(best, ev);
+  }
+  return best;
+}
+
+static void test_ellipticity_vs_brute_force(void **state) {
+  (void)state;
+  const double pq[5] = {1.55, -17.5, 1.11, 22.2, 50};
+  qrh_material m;
+  material(&m, "qr-separable", pq);
+  double worst = 0;
+  static const int paths[4] = {QRH_STAB_UNIAXIAL_1, QRH_STAB_SHEAR_12, QRH_STAB_SHEAR_21, QRH_STAB_UNIAXIAL_OFF};
+  static const double xs[4] = {0.8, 0.4, 0.5, 1.15};
+  for (int k = 0; k < 4; k++) {
+    double F[9], q;
+    qrh_stab_path_F(paths[k], xs[k], F);
+    assert_int_equal(qrh_ellipticity(&m, F, &q, NULL, NULL, NULL), QRH_OK);
+    double b = brute_min(&m, F);
+    /* the refined minimum is at most the sampled one, and close to it */
+    assert_true(q <= b + 1e-9 * fabs(b));
+    qrh_assert_close(q, b, 2e-3, 1e-6, "ellipticity %s x=%g vs 40000 directions", qrh_stab_path_name(paths[k]), xs[k]);
+    worst = fmax(worst, fabs(q - b) / fmax(fabs(b), 1e-300));
+  }
+  qrh_report("calib_ellipticity_vs_bruteforce_worst_rel", worst);
+}
+
+/* ---- the states of issue 15 -------------------------------------------------------------- */
+static void test_issue_states(void **state) {
+  (void)state;
+  static const int paths[4] = {QRH_STAB_UNIAXIAL_1, QRH_STAB_UNIAXIAL_1, QRH_STAB_SHEAR_12, QRH_STAB_SHEAR_21};
+  static const double xs[4] = {0.8, 0.7, 0.4, 0.5};
+  static const double issue[4] = {-10.3, -178, -21.3, -16.4}; /* measured by the issue */
+  const double pq[5] = {1.55, -17.5, 1.11, 22.2, 50}, po[3] = {1.55, -17.5, 50};
+  const double pc[5] = {1.55, -17.5, 1.11, 22.2, 50};
+  qrh_material ms, mo, mc;
+  material(&ms, "qr-separable", pq);
+  material(&mo, "ogden-1", po);
+  material(&mc, "qr-coupled", pc);
+  for (int k = 0; k < 4; k++) {
+    double F[9], qs, qo, qc;
+    qrh_stab_path_F(paths[k], xs[k], F);
+    assert_int_equal(qrh_ellipticity(&ms, F, &qs, NULL, NULL, NULL), QRH_OK);
+    assert_int_equal(qrh_ellipticity(&mo, F, &qo, NULL, NULL, NULL), QRH_OK);
+    assert_int_equal(qrh_ellipticity(&mc, F, &qc, NULL, NULL, NULL), QRH_OK);
+    print_message("%s x=%g: qr-separable %.4g (issue %.4g), ogden-1 %.4g, qr-coupled %.4g\n",
+                  qrh_stab_path_name(paths[k]), xs[k], qs, issue[k], qo, qc);
+    assert_true(qs < 0);
+    qrh_assert_close(qs, issue[k], 0.02, 0, "qr-separable min eigenvalue vs the issue");
+    assert_true(qo > 0);
+    assert_true(qc > 0);
+  }
+  /* the report: qr-separable's example is not elliptic over twice the data range, the
+   * shipped qr-coupled examples are */
+  qrh_stab_report r;
+  assert_int_equal(qrh_stability_report(&ms, &r, NULL), QRH_OK);
+  assert_true(r.lmin[QRH_STAB_ELL] > 0.8 && r.gmax[QRH_STAB_ELL] < 0.4);
+  qrh_report("calib_qrsep_example_elliptic_lmin", r.lmin[QRH_STAB_ELL]);
+  qrh_report("calib_qrsep_example_elliptic_gmax", r.gmax[QRH_STAB_ELL]);
+  static const char *coupled[2] = {"qr-coupled", "qr-coupled-2"};
+  for (int v = 0; v < 2; v++) {
+    const qrh_model_type *t = qrh_model_find(coupled[v]);
+    double p[QRH_MAX_PARAMS];
+    for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
+    qrh_material m;
+    material(&m, coupled[v], p);
+    assert_int_equal(qrh_stability_report(&m, &r, NULL), QRH_OK);
+    print_message("%s example: elliptic stretch [%.4g, %.4g], shear <= %.4g\n", coupled[v],
+                  r.lmin[0], r.lmax[0], r.gmax[0]);
+    assert_true(r.lmin[QRH_STAB_ELL] <= 0.8 && r.lmax[QRH_STAB_ELL] >= 1.2 && r.gmax[QRH_STAB_ELL] >= 0.4);
+  }
+}
+
+/* ---- balanced objective ------------------------------------------------------------------ */
+static void test_balanced_objective(void **state) {
+  (void)state;
+  qrh_fit_data d[3];
+  load_region("corona_radiata", d);
+  qrh_fit_problem pb;
+  qrh_fit_result r;
+  qrh_error e;
+  qrh_fit_problem_init(&pb, qrh_model_find("qr-separable"));
+  for (int md = 0; md < 3; md++) pb.data[md] = &d[md];
+  assert_int_equal(pb.objective, QRH_FIT_BALANCED);
+  assert_int_equal(qrh_fit_run(&pb, &r, &e), QRH_OK);
+  assert_true(r.converged);
+  double s = 0;
+  for (int md = 0; md < 3; md++) s += 1 - r.r2[md];
+  qrh_assert_close(r.cost, s, 1e-10, 1e-14, "balanced cost = sum (1 - R2)");
+  /* the issue: tension R2 0.890 with the SSE objective on corona radiata; balanced >= 0.98 */
+  assert_true(r.r2[QRH_FIT_TENSION] >= 0.98 && r.r2[QRH_FIT_COMPRESSION] >= 0.98 && r.r2[QRH_FIT_SHEAR] >= 0.99);
+  qrh_report("calib_corona_qrsep_balanced_worst_r2", fmin(r.r2[0], fmin(r.r2[1], r.r2[2])));
+  pb.objective = QRH_FIT_SSE;
+  qrh_fit_result r2;
+  assert_int_equal(qrh_fit_run(&pb, &r2, &e), QRH_OK);
+  assert_true(r2.r2[QRH_FIT_TENSION] < 0.9);
+  for (int md = 0; md < 3; md++) qrh_fit_data_free(&d[md]);
+}
+
+/* ---- defects: Yeoh in Pa, extreme starts, no spread -------------------------------------- */
+static void test_yeoh_in_pascal(void **state) {
+  (void)state;
+  const double pt[4] = {5e5, -5e4, 1e4, 5e7}; /* c10, c20, c30 [Pa], kappa */
+  qrh_material m;
+  material(&m, "yeoh", pt);
+  qrh_fit_data d[3];
+  for (int md = 0; md < 3; md++) {
+    double x[17], y[17];
+    for (int i = 0; i < 17; i++) {
+      x[i] = md == 0 ? 1 + 0.5 * i / 16 : md == 1 ? 1 - 0.4 * i / 16 : 0.6 * i / 16;
+      assert_int_equal(qrh_fit_response(&m, md, x[i], 0, &y[i], NULL, NULL), QRH_OK);
+    }
+    assert_int_equal(qrh_fit_data_set(&d[md], md, 17, x, y, NULL), QRH_OK);
+  }
+  qrh_fit_problem pb;
+  qrh_fit_result r;
+  qrh_error e;
+  qrh_fit_problem_init(&pb, qrh_model_find("yeoh"));
+  for (int md = 0; md < 3; md++) pb.data[md] = &d[md];
+  assert_int_equal(qrh_fit_run(&pb, &r, &e), QRH_OK);
+  print_message("yeoh Pa: c10 %.6g c20 %.6g c30 %.6g, R2 %.6f %.6f %.6f, conv %d (%s)\n", r.p[0], r.p[1],
+                r.p[2], r.r2[0], r.r2[1], r.r2[2], r.converged, r.reason);
+  assert_true(r.converged);
+  for (int j = 0; j < 3; j++) qrh_assert_close(r.p[j], pt[j], 1e-4, 0, "yeoh %s [Pa]", qrh_model_param(pb.type, j)->name);
+  for (int md = 0; md < 3; md++) assert_true(r.r2[md] > 0.99999);
+  qrh_report("calib_yeoh_pa_c20_rel_error", fabs(r.p[1] - pt[1]) / fabs(pt[1]));
+  for (int md = 0; md < 3; md++) qrh_fit_data_free(&d[md]);
+}
+
+static void test_extreme_starts(void **state) {
+  (void)state;
+  qrh_fit_data d[3];
+  load_region("cortex", d);
+  qrh_fit_problem pb;
+  qrh_fit_result r;
+  qrh_error e;
+  qrh_fit_problem_init(&pb, qrh_model_find("ogden-1"));
+  for (int md = 0; md < 3; md++) pb.data[md] = &d[md];
+  pb.has_start[0] = 1, pb.start[0] = 1e300;
+  int st = qrh_fit_run(&pb, &r, &e);
+  print_message("mu=1e300: status %d (%s)\n", st, e.msg);
+  assert_int_equal(st, QRH_ERR_NOCONV); /* the objective is not finite at any start */
+  assert_non_null(strstr(e.msg, "mu=1e+300"));
+  pb.start[0] = 1e-300;
+  st = qrh_fit_run(&pb, &r, &e);
+  double worst = fmin(r.r2[0], fmin(r.r2[1], r.r2[2]));
+  print_message("mu=1e-300: status %d, conv %d, worst R2 %.4f (%s)\n", st, r.converged, worst, r.reason);
+  /* either it found the fit or it says it did not */
+  assert_true(st != QRH_OK || !r.converged || worst > 0.9);
+  for (int md = 0; md < 3; md++) qrh_fit_data_free(&d[md]);
+}
+
+/* ---- NNLS ----------------------------------------------------------------------------- */
+static void test_nnls(void **state) {
+  (void)state;
+  qrh_rng rng = {0x77u};
+  double worst = 0;
+  for (int trial = 0; trial < 30; trial++) {
+    enum { M = 12, N = 5 };
+    double A[M * N], b[M], x[N], rn;
+    for (int k = 0; k < M * N; k++) A[k] = qrh_rng_uniform(&rng, -1, 1);
+    for (int i = 0; i < M; i++) b[i] = qrh_rng_uniform(&rng, -1, 1);
+    assert_int_equal(qrh_nnls(M, N, A, b, x, &rn, NULL), QRH_OK);
+    /* exhaustive: every support, least squares by normal equations, best non-negative */
+    double best = HUGE_VAL;
+    for (int mask = 0; mask < (1 << N); mask++) {
+      int S[N], k = 0;
+      for (int j = 0; j < N; j++)
+        if (mask >> j & 1) S[k++] = j;
+      double G[N * N], c[N], z[N];
+      for (int a = 0; a < k; a++) {
+        c[a] = 0;
+        for (int i = 0; i < M; i++) c[a] += A[S[a] * M + i] * b[i];
+        for (int q = 0; q < k; q++) {
+          G[a * k + q] = 0;
+          for (int i = 0; i < M; i++) G[a * k + q] += A[S[a] * M + i] * A[S[q] * M + i];
+        }
+      }
+      /* Gauss-Jordan */
+      int okk = 1;
+      for (int col = 0; col < k && okk; col++) {
+        double pv = G[col * k + col];
+        if (fabs(pv) < 1e-14) okk = 0;
+        for (int r = 0; okk && r < k; r++) {
+          if (r == col) continue;
+          double f = G[r * k + col] / pv;
+          for (int q = 0; q < k; q++) G[r * k + q] -= f * G[col * k + q];
+          c[r] -= f * c[col];
+        }
+      }
+      if (!okk) continue;
+      int pos = 1;
+      for (int a = 0; a < k; a++) z[a] = c[a] / G[a * k + a], pos &= z[a] >= 0;
+      if (!pos) continue;
+      double s = 0;
+      for (int i = 0; i < M; i++) {
+        double v = b[i];
+        for (int a = 0; a < k; a++) v -= A[S[a] * M + i] * z[a];
+        s += v * v;
+      }
+      best = fmin(best, sqrt(s));
+    }
+    for (int j = 0; j < N; j++) assert_true(x[j] >= 0);
+    qrh_assert_close(rn, best, 1e-10, 1e-12, "nnls residual vs exhaustive (trial %d)", trial);
+    worst = fmax(worst, fabs(rn - best) / best);
+  }
+  qrh_report("calib_nnls_vs_exhaustive_worst_rel", worst);
+}
+
+/* ---- uncertainty ----------------------------------------------------------------------- */
+static void test_uncertainty(void **state) {
+  (void)state;
+  qrh_fit_data d[3];
+  load_region("cortex", d);
+  qrh_fit_problem pb;
+  qrh_fit_result r;
+  qrh_error e;
+  qrh_fit_problem_init(&pb, qrh_model_find("ogden-2"));
+  for (int md = 0; md < 3; md++) pb.data[md] = &d[md];
+  assert_int_equal(qrh_fit_run(&pb, &r, &e), QRH_OK);
+  for (int a = 0; a < r.np; a++) {
+    if (r.state[a] != QRH_FIT_FREE) continue;
+    assert_true(r.stderr_p[a] > 0);
+    qrh_assert_close(r.corr[r.np * a + a], 1.0, 1e-12, 0, "corr diagonal");
+    for (int b = 0; b < r.np; b++) {
+      qrh_assert_close(r.corr[r.np * a + b], r.corr[r.np * b + a], 1e-12, 1e-14, "corr symmetric");
+      assert_true(fabs(r.corr[r.np * a + b]) <= 1 + 1e-12);
+    }
+  }
+  print_message("ogden-2 cortex: mu2 %.3g +- %.3g, corr(mu2, alpha2) %.4f\n", r.p[2], r.stderr_p[2], r.corr[r.np * 2 + 3]);
+  for (int md = 0; md < 3; md++) qrh_fit_data_free(&d[md]);
+}
+
+/* ---- discover -------------------------------------------------------------------------- */
+static void test_discover_cortex(void **state) {
+  (void)state;
+  qrh_fit_data d[3];
+  load_region("cortex", d);
+  qrh_discover_problem dp;
+  qrh_discover_problem_init(&dp);
+  for (int md = 0; md < 3; md++) dp.base.data[md] = &d[md];
+  static qrh_discover_result res;
+  qrh_error e;
+  assert_int_equal(qrh_discover_run(&dp, &res, &e), QRH_OK);
+  assert_int_equal(res.nalpha, 160);
+  double w[2][3] = {{0}};
+  for (int q = 0; q < res.ncand; q++)
+    if (res.cand[q].ok) w[res.cand[q].family][res.cand[q].k] = res.cand[q].worst_r2;
+  print_message("discover cortex: QR %.4f %.4f, classical %.4f %.4f, dictionary %.4f s\n", w[0][1], w[0][2],
+                w[1][1], w[1][2], res.dict_seconds);
+  assert_true(w[0][2] >= 0.985); /* the issue's target: QR 2 + 1 terms */
+  assert_true(w[0][1] >= w[1][1] - 0.002);
+  qrh_report("calib_discover_cortex_qr2_worst_r2", w[0][2]);
+  qrh_report("calib_discover_cortex_dictionary_seconds", res.dict_seconds);
+  /* with the stability constraint the recommendation is strongly elliptic */
+  dp.base.stab_on = 1;
+  assert_int_equal(qrh_discover_run(&dp, &res, &e), QRH_OK);
+  const qrh_discover_candidate *c = &res.cand[res.recommended];
+  assert_true(c->fit.stab_min_eig >= 0);
+  print_message("constrained: recommended %s, worst R2 %.4f\n", qrh_model_name(c->type), c->worst_r2);
+  assert_true(c->worst_r2 >= 0.985);
+  for (int md = 0; md < 3; md++) qrh_fit_data_free(&d[md]);
+}
+
+/* ---- CLI output safety ------------------------------------------------------------------- */
+static int run(const char *cmd, char *out, size_t cap) {
+  FILE *f = popen(cmd, "r");
+  assert_non_null(f);
+  size_t n = fread(out, 1, cap - 1, f);
+  out[n] = '\0';
+  int st = pclose(f);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int json_ok(const char *path) {
+  char cmd[1400];
+  snprintf(cmd, sizeof cmd, "python3 -c 'import json,sys; json.load(open(sys.argv[1]))' '%s' 2>/dev/null", path);
+  return system(cmd) == 0;
+}
+
+static void test_cli_output_safety(void **state) {
+  (void)state;
+  const char *cli = getenv("QRH_CLI");
+  if (!cli) cli = "build/qrhyper";
+  if (system("command -v python3 >/dev/null 2>&1") != 0) {
+    print_message("python3 missing: JSON checks skipped\n");
+    return;
+  }
+  char dir[] = "/tmp/qrh_calib_XXXXXX", cmd[2000], out[32768], path[600];
+  assert_non_null(mkdtemp(dir));
+  /* all stresses equal: R2 undefined -> null, never a bare inf/nan token */
+  snprintf(path, sizeof path, "%s/flat.csv", dir);
+  FILE *f = fopen(path, "w");
+  fputs("stretch,nominal_stress_kPa\n1.01,0.1\n1.02,0.1\n1.03,0.1\n1.04,0.1\n", f);
+  fclose(f);
+  snprintf(cmd, sizeof cmd, "%s fit --model neo-hookean --tension %s --stability none --no-plot --out %s/flat 2>&1", cli, path, dir);
+  int rc = run(cmd, out, sizeof out);
+  snprintf(path, sizeof path, "%s/flat/fit.json", dir);
+  print_message("flat data: exit %d\n", rc);
+  assert_true(json_ok(path));
+  /* a non-UTF-8 data file name */
+  snprintf(path, sizeof path, "%s/t\xff\xfe.csv", dir);
+  f = fopen(path, "w");
+  assert_non_null(f);
+  FILE *src = fopen(DATA_DIR "/cortex_tension.csv", "r");
+  int ch;
+  while ((ch = fgetc(src)) != EOF) fputc(ch, f);
+  fclose(src), fclose(f);
+  snprintf(cmd, sizeof cmd, "%s fit --model ogden-1 --tension '%s' --stability none --no-plot --out %s/utf 2>&1", cli, path, dir);
+  assert_int_equal(run(cmd, out, sizeof out), 0);
+  snprintf(path, sizeof path, "%s/utf/fit.json", dir);
+  assert_true(json_ok(path));
+  /* full disk (file-size limit: writes fail with EFBIG): exit 2, no "wrote", nothing left */
+  snprintf(cmd, sizeof cmd, "sh -c 'ulimit -f 4; trap \"\" XFSZ; %s fit --model ogden-1 --tension " DATA_DIR
+           "/cortex_tension.csv --stability none --out %s/full' 2>&1", cli, dir);
+  rc = run(cmd, out, sizeof out);
+  print_message("full disk: exit %d, output tail: %s\n", rc, strstr(out, "R2 tension") ? strstr(out, "R2 tension") : out);
+  assert_int_equal(rc, 2);
+  assert_null(strstr(out, "wrote "));
+  snprintf(cmd, sizeof cmd, "test -z \"$(ls -A %s/full)\"", dir);
+  assert_int_equal(system(cmd), 0); /* no partial files, no staging directory */
+  /* --out into the directory of the input fit.json: refused, the input intact */
+  snprintf(cmd, sizeof cmd, "%s fit --model ogden-1 --tension " DATA_DIR "/cortex_tension.csv --stability none --no-plot --out %s/d4 >/dev/null 2>&1", cli, dir);
+  assert_int_equal(system(cmd), 0);
+  snprintf(cmd, sizeof cmd, "cp " DATA_DIR "/cortex_tension.csv %s/d4/fit.json && %s fit --model ogden-1 --tension %s/d4/fit.json --stability none --no-plot --out %s/d4 2>&1", dir, cli, dir, dir);
+  rc = run(cmd, out, sizeof out);
+  assert_int_equal(rc, 2);
+  assert_non_null(strstr(out, "one of the input files"));
+  assert_null(strstr(out, "wrote "));
+  snprintf(cmd, sizeof cmd, "cmp -s " DATA_DIR "/cortex_tension.csv %s/d4/fit.json", dir);
+  assert_int_equal(system(cmd), 0);
+  /* a re-run into the same directory replaces the outputs and says so */
+  snprintf(cmd, sizeof cmd, "%s fit --model ogden-1 --tension " DATA_DIR "/cortex_tension.csv --stability none --no-plot --out %s/flat 2>&1", cli, dir);
+  rc = run(cmd, out, sizeof out);
+  assert_int_equal(rc, 0);
+  assert_non_null(strstr(out, "replaced existing"));
+  assert_non_null(strstr(out, "wrote "));
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_first_elasticity_fd), cmocka_unit_test(test_ellipticity_vs_brute_force),
+      cmocka_unit_test(test_issue_states),        cmocka_unit_test(test_balanced_objective),
+      cmocka_unit_test(test_yeoh_in_pascal),      cmocka_unit_test(test_extreme_starts),
+      cmocka_unit_test(test_nnls),                cmocka_unit_test(test_uncertainty),
+      cmocka_unit_test(test_discover_cortex),     cmocka_unit_test(test_cli_output_safety),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
