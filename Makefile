@@ -97,7 +97,7 @@ check-unit: $(TESTS) $(CLI)
 # Under SAN=1 the CalculiX runs are skipped: ccx is not built with ASan and cannot load an
 # ASan-instrumented libQRHYPER.so.
 ifeq ($(SAN),1)
-  CHECK_TARGETS := $(filter-out check-calculix check-fit-ccx,$(CHECK_TARGETS))
+  CHECK_TARGETS := $(filter-out check-calculix check-fit-ccx check-discover-ccx,$(CHECK_TARGETS))
 endif
 check: deps all check-unit $(CHECK_TARGETS)
 	@echo "make check: all tests passed"

@@ -2,8 +2,10 @@
  * (THEORY.md section 10), QR_ENERGY route:
  *   W_iso = sum_p 2mu_p/alpha_p^2 sum_i (l_i^alpha_p - 1)
  *         + mu_s/(2 beta) [exp(beta (I1b - 3)) - exp(beta (sum_i l_i^2 - 3))]
- *         = W_L(l) + mu_s exp(beta s) (exp(beta k) - 1)/(2 beta),
- *   s = sum_i l_i^2 - 3,  k = I1b - sum_i l_i^2 = Rbar12^2 + Rbar13^2 + Rbar23^2
+ *         + M_phi(l) (exp(beta k) - 1)/(2 beta)
+ *         = W_L(l) + [mu_s exp(beta s) + M_phi(l)] (exp(beta k) - 1)/(2 beta),
+ *   s = sum_i l_i^2 - 3,  k = I1b - sum_i l_i^2 = Rbar12^2 + Rbar13^2 + Rbar23^2,
+ *   M_phi = 6 sum_p (2mu_p/|alpha_p|) phi(t_p), t_p = mean_i l_i^alpha_p, phi(t) = t - 1 - ln t
  * (I1b = |Rbar|^2; Rbar_ij of the case's (l, g): Rbar12 = g12 l_p, Rbar23 = g23 l_q,
  * Rbar13 = g13 l_s + b Rbar12 Rbar23 / l2, as in qr_mooney_rivlin.c). In the fitter's aligned
  * tests the model is qr-separable: uniaxial F = diag has k = 0 (shear term 0), simple shear
@@ -11,7 +13,9 @@
  * mu_s g exp(beta g^2)). Off the aligned states the shear term is Demiray's exponential of
  * I1b minus its restriction to the tri-axial stretch, so its stiffness grows with the
  * stretch state (the factor exp(beta s)) and with the total shear k in every plane: the
- * coupling that keeps the acoustic tensor positive definite where qr-separable loses it.
+ * coupling that keeps the acoustic tensor positive definite where qr-separable loses it;
+ * M_phi (zero with zero slope at l = 1) grows like the stretch terms' stress 2mu/|alpha|
+ * l^alpha for large |alpha| (THEORY section 10).
  * Derivatives by jets in v = (J, l1, l2, l3, g12, g13, g23) (src/core/qrh_jet_t.h);
  * l^alpha - 1 from expm1(alpha ln l), exp(beta k) - 1 from expm1 (beta = 0: the series
  * k/2 (1 + beta k/2 + (beta k)^2/6), exact at beta = 0 for the complex step).
@@ -55,13 +59,13 @@ static void qrc_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) 
                               .moduli = qrc_moduli, QRH_USE_QR_ENERGY(qrc_energy)}
 QRC_DESC(qrhi_model_qr_coupled, "qr-coupled", 22,
          "QR model with stretch-coupled shear: fits like qr-separable, strongly elliptic far beyond the data",
-         "W = 2mu/alpha^2 sum_i (l_i^alpha - 1) + mu_s/(2beta) [exp(beta (I1b - 3)) - "
-         "exp(beta (sum_i l_i^2 - 3))] + U(J)",
+         "W = 2mu/alpha^2 sum_i (l_i^alpha - 1) + [mu_s exp(beta s) + M_phi] (exp(beta k) - 1)/(2beta) "
+         "+ U(J), s = sum_i l_i^2 - 3, k = I1b - sum_i l_i^2, M_phi = 6 (2mu/|alpha|) phi(mean_i l_i^alpha)",
          qrc1_params, 0);
 QRC_DESC(qrhi_model_qr_coupled_2, "qr-coupled-2", 23,
          "QR model with stretch-coupled shear, 2 stretch terms (fits like qr-separable-2)",
-         "W = sum_{p=1,2} 2mu_p/alpha_p^2 sum_i (l_i^alpha_p - 1) + mu_s/(2beta) [exp(beta "
-         "(I1b - 3)) - exp(beta (sum_i l_i^2 - 3))] + U(J)",
+         "W = sum_{p=1,2} 2mu_p/alpha_p^2 sum_i (l_i^alpha_p - 1) + [mu_s exp(beta s) + M_phi] "
+         "(exp(beta k) - 1)/(2beta) + U(J) (qr-coupled with two stretch terms)",
          qrc2_params, 1);
 #endif
 

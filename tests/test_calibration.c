@@ -118,7 +118,7 @@ static void test_ellipticity_vs_brute_force(void **state) {
   static const double xs[4] = {0.8, 0.4, 0.5, 1.15};
   for (int k = 0; k < 4; k++) {
     double F[9], q;
-    qrh_stab_path_F(paths[k], xs[k], F);
+    qrh_stab_path_deformation(paths[k], xs[k], F);
     assert_int_equal(qrh_ellipticity(&m, F, &q, NULL, NULL, NULL), QRH_OK);
     double b = brute_min(&m, F);
     /* the refined minimum is at most the sampled one, and close to it */
@@ -143,7 +143,7 @@ static void test_issue_states(void **state) {
   material(&mc, "qr-coupled", pc);
   for (int k = 0; k < 4; k++) {
     double F[9], qs, qo, qc;
-    qrh_stab_path_F(paths[k], xs[k], F);
+    qrh_stab_path_deformation(paths[k], xs[k], F);
     assert_int_equal(qrh_ellipticity(&ms, F, &qs, NULL, NULL, NULL), QRH_OK);
     assert_int_equal(qrh_ellipticity(&mo, F, &qo, NULL, NULL, NULL), QRH_OK);
     assert_int_equal(qrh_ellipticity(&mc, F, &qc, NULL, NULL, NULL), QRH_OK);

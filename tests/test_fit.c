@@ -642,7 +642,8 @@ static void test_cli(void **state) {
   assert_non_null(strstr(out, "no parameter 'nu'"));
   assert_true(stat(dir, &st) != 0 && errno == ENOENT);
   /* good run: machine-readable line, JSON, PROPS block */
-  snprintf(cmd, sizeof cmd, "%s fit --model qr-separable --fix kappa=100 --tension " DATA_DIR
+  /* (unconstrained: the R2 thresholds are those of the unconstrained qr-separable fit) */
+  snprintf(cmd, sizeof cmd, "%s fit --model qr-separable --fix kappa=100 --stability none --tension " DATA_DIR
            "/cortex_tension.csv --compression " DATA_DIR "/cortex_compression.csv --shear "
            DATA_DIR "/cortex_shear.csv --out %s --no-plot", cli, dir);
   assert_int_equal(run(cmd, out, sizeof out), 0);

@@ -607,7 +607,7 @@ const char *qrh_stab_path_name(int path); /* "uniaxial-1", ...; NULL out of rang
 int qrh_stab_path_is_shear(int path);
 /* The deformation gradient of a path at x (stress-free lateral conditions not applied:
  * the guess qrh_stability_report starts its Newton solve from). */
-void qrh_stab_path_F(int path, double x, double F[9]);
+void qrh_stab_path_deformation(int path, double x, double F[9]);
 
 enum { QRH_STAB_ELL = 0, QRH_STAB_SYM = 1, QRH_STAB_DRU = 2, QRH_STAB_NCRIT = 3 };
 typedef struct qrh_stab_path_result {

@@ -140,6 +140,13 @@ int cli_discover(int argc, char **argv) {
          fam_name[rec->family], rec->k, rec->k == 1 ? "" : "s", rec->worst_r2);
   for (int j = 0; j < qrh_model_nparam(t); j++)
     printf("  %-8s = %-14.8g %s\n", qrh_model_param(t, j)->name, rec->fit.p[j], qrh_model_param(t, j)->unit);
+  if (pb->data[QRH_FIT_TENSION]) {
+    const qrh_fit_data *d = pb->data[QRH_FIT_TENSION];
+    double lmax = 1, P = NAN;
+    for (int i = 0; i < d->n; i++) lmax = fmax(lmax, d->x[i]);
+    qrh_fit_response(&m, QRH_FIT_TENSION, lmax, 0, &P, NULL, NULL);
+    printf("  tension at the largest data stretch l = %.6g: P11 = %.10g %s\n", lmax, P, qrh_model_param(t, 0)->unit);
+  }
   qrh_stab_report srep;
   int have_stab = qrh_stability_report(&m, &srep, NULL) == QRH_OK;
   if (have_stab) cli_stab_print(&m, &srep, &twice);
@@ -222,9 +229,7 @@ int cli_discover(int argc, char **argv) {
         cli_json_str(j, qrh_model_param(t, k)->unit);
         fprintf(j, ", \"value\": ");
         cli_json_num(j, rec->fit.p[k]);
-        fprintf(j, ", \"state\": \"%s\", \"stderr\": ", rec->fit.state[k] == QRH_FIT_FREE ? "fitted" : rec->fit.state[k] == QRH_FIT_FIXED ? "fixed" : "held");
-        cli_json_num(j, rec->fit.state[k] == QRH_FIT_FREE ? rec->fit.stderr_p[k] : NAN);
-        fputc('}', j);
+        fprintf(j, ", \"state\": \"%s\"}", rec->fit.state[k] == QRH_FIT_FREE ? "fitted" : rec->fit.state[k] == QRH_FIT_FIXED ? "fixed" : "held");
       }
       fprintf(j, "\n  ],\n  \"modes\": {");
       for (int md = 0, c = 0; md < 3; md++) {

@@ -508,12 +508,16 @@ int cli_fit(int argc, char **argv) {
     cli_json_str(j, qrh_model_param(t, k)->unit);
     fprintf(j, ", \"value\": ");
     cli_json_num(j, res.p[k]);
-    fprintf(j, ", \"state\": \"%s\", \"stderr\": ", state_text(res.state[k]));
-    if (res.state[k] == QRH_FIT_FREE) cli_json_num(j, res.stderr_p[k]);
-    else fputs("null", j);
-    fputc('}', j);
+    fprintf(j, ", \"state\": \"%s\"}", state_text(res.state[k]));
   }
-  fprintf(j, "\n  ],\n  \"correlation\": [");
+  fprintf(j, "\n  ],\n  \"standard_errors\": {");
+  for (int k = 0; k < qrh_model_nparam(t); k++) {
+    fprintf(j, "%s", k ? ", " : "");
+    cli_json_str(j, qrh_model_param(t, k)->name);
+    fputs(": ", j);
+    cli_json_num(j, res.state[k] == QRH_FIT_FREE ? res.stderr_p[k] : NAN);
+  }
+  fprintf(j, "},\n  \"correlation\": [");
   for (int a = 0; a < res.np; a++) {
     fprintf(j, "%s[", a ? ", " : "");
     for (int b = 0; b < res.np; b++) {

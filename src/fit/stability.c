@@ -202,7 +202,7 @@ int qrh_stab_path_is_shear(int path) {
 }
 static const int shear_ij[6][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}, {1, 2}, {2, 1}};
 
-void qrh_stab_path_F(int path, double x, double F[9]) {
+void qrh_stab_path_deformation(int path, double x, double F[9]) {
   memset(F, 0, 9 * sizeof(double));
   F[0] = F[4] = F[8] = 1;
   const double li = 1.0 / sqrt(x);
@@ -311,7 +311,7 @@ static int criteria(const qrh_material *m, const double F[9], const double dF[9]
 /* Solve the path state at x from the guess F (in/out). */
 static int solve_state(const qrh_material *m, int path, double x, double F[9]) {
   double Fp[9];
-  qrh_stab_path_F(path, x, Fp);
+  qrh_stab_path_deformation(path, x, Fp);
   qrh_mixed_bc bc;
   if (!path_bc(path, &bc)) {
     memcpy(F, Fp, sizeof Fp);
@@ -347,7 +347,7 @@ static void scan_side(const qrh_material *m, int path, double x0, double x1, int
                       int geometric, double bound[3], double *reached, double at[3],
                       double val[3], int *states) {
   double Fg[9], v[3];
-  qrh_stab_path_F(path, x0, Fg);
+  qrh_stab_path_deformation(path, x0, Fg);
   int done[3] = {0, 0, 0};
   double prev = x0;
   *reached = x0;
@@ -443,13 +443,13 @@ int qrhi_stab_penalty_init(qrhi_stab_penalty *pen, const qrh_fit_problem *pb, do
                                 QRH_STAB_PLANAR_12, QRH_STAB_PLANAR_32};
   for (int s = 0; s < 8; s++)
     for (int k = 1; k <= 3; k++) {
-      if (R->lmin < 1) qrh_stab_path_F(spaths[s], 1.0 - (1.0 - R->lmin) * k / 3.0, pen->F[pen->nrows++]);
-      if (R->lmax > 1) qrh_stab_path_F(spaths[s], 1.0 + (R->lmax - 1.0) * k / 3.0, pen->F[pen->nrows++]);
+      if (R->lmin < 1) qrh_stab_path_deformation(spaths[s], 1.0 - (1.0 - R->lmin) * k / 3.0, pen->F[pen->nrows++]);
+      if (R->lmax > 1) qrh_stab_path_deformation(spaths[s], 1.0 + (R->lmax - 1.0) * k / 3.0, pen->F[pen->nrows++]);
     }
   /* shear: 6 directions x 4 amounts */
   if (R->gmax > 0)
     for (int d = 0; d < 6; d++)
-      for (int k = 1; k <= 4; k++) qrh_stab_path_F(QRH_STAB_SHEAR_12 + d, R->gmax * k / 4.0, pen->F[pen->nrows++]);
+      for (int k = 1; k <= 4; k++) qrh_stab_path_deformation(QRH_STAB_SHEAR_12 + d, R->gmax * k / 4.0, pen->F[pen->nrows++]);
   return QRH_OK;
 }
 
