@@ -371,7 +371,10 @@ int cli_fit(int argc, char **argv) {
            pb.stab_range.lmin, pb.stab_range.lmax, pb.stab_range.gmax,
            cli_opt(argc, argv, "--stability") ? "--stability" : "default: twice the data range",
            res.stab_min_eig, qrh_model_param(t, 0)->unit, res.stab_rounds, res.stab_rounds == 1 ? "" : "s");
-    if (have_free)
+    if (!(res.stab_min_eig >= 0))
+      printf("; NOT met: no parameter set found that is strongly elliptic on that range (try "
+             "fewer terms, a coupled model such as qr-coupled, or a narrower --stability)\n");
+    else if (have_free)
       printf("; cost of the constraint: worst-mode R2 %.4f -> %.4f\n", cli_worst_r2(&free_res), cli_worst_r2(&res));
     else
       printf("\n");
