@@ -41,6 +41,8 @@ int cli_parse_doubles(const char *cmd, const char *what, const char *s, double *
 int cli_strtod(const char *s, double *out, const char **why);
 /* One finite double. */
 int cli_parse_double(const char *cmd, const char *what, const char *s, double *out);
+/* One integer in [lo, hi] (written as a number: 8, 8.0 and 8e0 are accepted). */
+int cli_parse_int(const char *cmd, const char *what, const char *s, int lo, int hi, int *out);
 
 /* Material from --model NAME [--params p1,p2,...] [--case ID] [--vol NAME] [--qr gs|lapack]:
  * with --params omitted the model's example parameters are used. Returns 0 or 2. */

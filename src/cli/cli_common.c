@@ -109,6 +109,15 @@ int cli_parse_double(const char *cmd, const char *what, const char *s, double *o
   return 0;
 }
 
+int cli_parse_int(const char *cmd, const char *what, const char *s, int lo, int hi, int *out) {
+  double v;
+  if (cli_parse_double(cmd, what, s, &v)) return 2;
+  if (!(v >= lo && v <= hi) || v != floor(v))
+    return cli_fail(cmd, "%s: %g is not an integer in [%d, %d]", what, v, lo, hi);
+  *out = (int)v;
+  return 0;
+}
+
 int cli_parse_doubles(const char *cmd, const char *what, const char *s, double *out, int max,
                       int *n) {
   int k = 0;

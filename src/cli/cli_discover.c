@@ -39,13 +39,7 @@ int cli_discover(int argc, char **argv) {
   if (vs && (pb->vol = qrh_vol_find(vs)) < 0)
     return cli_fail(cmd, "--vol: unknown volumetric function '%s' (quadratic, log, simo)", vs);
   const char *ks = cli_opt(argc, argv, "--max-terms");
-  if (ks) {
-    double v;
-    if (cli_parse_double(cmd, "--max-terms", ks, &v)) return 2;
-    if (v < 1 || v > QRH_DISCOVER_MAXK || v != floor(v))
-      return cli_fail(cmd, "--max-terms: %g is not an integer in [1, %d]", v, QRH_DISCOVER_MAXK);
-    dp.kmax = (int)v;
-  }
+  if (ks && cli_parse_int(cmd, "--max-terms", ks, 1, QRH_DISCOVER_MAXK, &dp.kmax)) return 2;
   const char *fx = cli_opt(argc, argv, "--fix");
   const int kj = qrh_model_nparam(pb->type) - 1;
   if (fx) {

@@ -231,22 +231,10 @@ int cli_fit(int argc, char **argv) {
     else if (strcmp(os, "aligned") != 0) return cli_fail(cmd, "--orientation: '%s' is not aligned or average", os);
   }
   const char *ss = cli_opt(argc, argv, "--starts");
-  if (ss) {
-    double v;
-    if (cli_parse_double(cmd, "--starts", ss, &v)) return 2;
-    if (v < 1 || v > QRH_FIT_MAX_STARTS || v != floor(v))
-      return cli_fail(cmd, "--starts: %g is not an integer in [1, %d]", v, QRH_FIT_MAX_STARTS);
-    pb.nstarts = (int)v;
-  }
+  if (ss && cli_parse_int(cmd, "--starts", ss, 1, QRH_FIT_MAX_STARTS, &pb.nstarts)) return 2;
   int repeat = 1;
   const char *rs = cli_opt(argc, argv, "--repeat");
-  if (rs) {
-    double v;
-    if (cli_parse_double(cmd, "--repeat", rs, &v)) return 2;
-    if (v < 1 || v > 1000 || v != floor(v))
-      return cli_fail(cmd, "--repeat: %g is not an integer in [1, 1000]", v);
-    repeat = (int)v;
-  }
+  if (rs && cli_parse_int(cmd, "--repeat", rs, 1, 1000, &repeat)) return 2;
   const char *as[FIT_MAXREP];
   int na = cli_opt_all(argc, argv, "--fix", as, FIT_MAXREP);
   if (na > FIT_MAXREP) return cli_fail(cmd, "--fix given more than %d times", FIT_MAXREP);

@@ -343,6 +343,17 @@ void cli_out_add(cli_outdir *o, const char *name) {
   if (o->n < CLI_OUT_MAX) snprintf(o->name[o->n++], sizeof o->name[0], "%s", name);
 }
 
+/* Remove the staged files and the staging directory; the transaction ends. */
+static void clear_stage(cli_outdir *o) {
+  for (int k = 0; k < o->n; k++) {
+    char from[sizeof o->stage + 64];
+    snprintf(from, sizeof from, "%s/%s", o->stage, o->name[k]);
+    unlink(from);
+  }
+  rmdir(o->stage);
+  o->active = 0;
+}
+
 int cli_out_commit(cli_outdir *o) {
   if (!o->active) return 0;
   int rc = 0;
@@ -377,14 +388,7 @@ int cli_out_commit(cli_outdir *o) {
       snprintf(replaced + l, sizeof replaced - l, "%s%s", l ? ", " : "", o->name[k]);
     }
   }
-  /* remove what is left in the staging directory */
-  for (int k = 0; k < o->n; k++) {
-    char from[sizeof o->stage + 64];
-    snprintf(from, sizeof from, "%s/%s", o->stage, o->name[k]);
-    unlink(from);
-  }
-  rmdir(o->stage);
-  o->active = 0;
+  clear_stage(o); /* what is left in the staging directory */
   if (replaced[0]) fprintf(stderr, "qrhyper %s: note: replaced existing %s in %s\n", o->cmd, replaced, o->dir);
   if (wrote[0]) printf("wrote %s\n", wrote);
   return rc;
@@ -393,13 +397,7 @@ int cli_out_commit(cli_outdir *o) {
 void cli_out_abort(cli_outdir *o) {
   if (!o->active) return;
   o->failed = 1;
-  for (int k = 0; k < o->n; k++) {
-    char from[sizeof o->stage + 64];
-    snprintf(from, sizeof from, "%s/%s", o->stage, o->name[k]);
-    unlink(from);
-  }
-  rmdir(o->stage);
-  o->active = 0;
+  clear_stage(o);
 }
 
 /* gnuplot single-quoted string: '' stands for one quote. */

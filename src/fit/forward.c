@@ -107,28 +107,6 @@ int qrhi_fit_uniaxial(const qrh_material *m0, double l, unsigned long dmask, dou
   return QRH_OK;
 }
 
-static int fit_shear(const qrh_material *m0, double g, unsigned long dmask, double *P12,
-                     double *dP, qrh_error *err) {
-  if (!isfinite(g)) return qrhi_error_set(err, QRH_ERR_DOMAIN, "shear test: amount %g not finite", g);
-  qrh_material m = *m0;
-  m.has_axes = 0;
-  double F[9] = {1, g, 0, 0, 1, 0, 0, 0, 1}; /* F = I + g e1 (x) e2, J = 1 */
-  qrh_point pt;
-  int st = qrh_eval(&m, F, 0, &pt, err);
-  if (st != QRH_OK) return st;
-  *P12 = pt.cauchy[QRH_12]; /* P = J sigma F^-T: P12 = sigma12 (THEORY section 7) */
-  if (dP)
-    for (int j = 0; j < m.nparam; j++) {
-      dP[j] = 0;
-      if (!(dmask >> j & 1ul)) continue;
-      double ds[6];
-      st = dsigma_dp(&m, F, j, ds, err);
-      if (st != QRH_OK) return st;
-      dP[j] = ds[QRH_12];
-    }
-  return QRH_OK;
-}
-
 static const int shear_dirs[QRH_FIT_NSHEAR_DIRS][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}, {1, 2}, {2, 1}};
 static const char *const shear_dir_names[QRH_FIT_NSHEAR_DIRS + 1] = {
     "e1(x)e2", "e2(x)e1", "e1(x)e3", "e3(x)e1", "e2(x)e3", "e3(x)e2", "average"};
@@ -234,7 +212,7 @@ int qrh_fit_response(const qrh_material *m, int mode, double x, unsigned long dm
     case QRH_FIT_COMPRESSION:
       return qrhi_fit_uniaxial(m, x, dmask, P, dP, NULL, NULL, err);
     case QRH_FIT_SHEAR:
-      return fit_shear(m, x, dmask, P, dP, err);
+      return shear_dir(m, 0, x, dmask, P, dP, err); /* e1 (x) e2 */
     default:
       return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_response: unknown mode %d", mode);
   }
