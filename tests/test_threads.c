@@ -6,12 +6,20 @@
  * materials: every registry model, several cases, LAPACK QR, material axes), many
  * times over so the evaluations overlap, and every qrh_point record must equal the
  * serial result bit for bit (memcmp). Error messages (qrh_error) are checked the same
- * way for an error-path input. umat_ is covered by tests/test_umat.c (UMAT helper). */
+ * way for an error-path input. umat_ is covered by tests/test_umat.c (UMAT helper).
+ *
+ * test_props_cache_contention: the decoded-material cache of the user-material adapters
+ * (src/abaqus/cache.c) under contention: 4 threads start at once on 96 distinct PROPS (more
+ * than the 64 slots, so the table fills while they insert and the rest is decoded per
+ * call) through umat_, each in its own order; every result must equal, bit for bit, the C
+ * API on the decoded material, and the table must end full but never beyond its bound. */
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "qrh_test.h"
+#include "abaqus/abaqus.h"
 
 enum { NTHREAD = 4, NPT = 96, NMAT_MAX = 64, NREP = 20 };
 
@@ -111,7 +119,87 @@ static void test_threads_bitwise(void **state) {
   assert_int_equal(differ, 0);
 }
 
+enum { NPROPS_MAT = 96, CACHE_REP = 10 };
+static double cprops[NPROPS_MAT][8];
+static int cnprops[NPROPS_MAT];
+static double cref[NPROPS_MAT][43], cpar[NTHREAD][NPROPS_MAT][43];
+static const double cF[9] = {1.12, 0.07, -0.03, 0.05, 0.93, 0.02, -0.04, 0.06, 1.03};
+
+/* One umat_ call, NLGEOM (plain name), NTENS 6: stress, DDSDDE (column-major) and SSE. */
+static void umat_once(int k, double out[43]) {
+  double stress[6] = {0}, statev[1] = {0}, ddsdde[36] = {0}, sse = 0, spd = 0, scd = 0, rpl = 0;
+  double ddsddt[6] = {0}, drplde[6] = {0}, drpldt = 0, stran[6] = {0}, dstran[6] = {0};
+  double time[2] = {0, 0}, dtime = 1, temp = 0, dtemp = 0, predef = 0, dpred = 0, coords[3] = {0};
+  double drot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, pnewdt = 1, celent = 1, f0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, f1[9];
+  int ndi = 3, nshr = 3, ntens = 6, nstatv = 0, noel = 1, npt = 1, layer = 1, kspt = 1, kstep = 1, kinc = 1;
+  char name[80];
+  memset(name, ' ', sizeof name);
+  memcpy(name, "CACHE", 5);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) f1[i + 3 * j] = cF[3 * i + j];
+  umat_(stress, statev, ddsdde, &sse, &spd, &scd, &rpl, ddsddt, drplde, &drpldt, stran, dstran, time,
+        &dtime, &temp, &dtemp, &predef, &dpred, name, &ndi, &nshr, &ntens, &nstatv, cprops[k],
+        &cnprops[k], coords, drot, &pnewdt, &celent, f0, f1, &noel, &npt, &layer, &kspt, &kstep,
+        &kinc, sizeof name);
+  memcpy(out, stress, sizeof stress);
+  memcpy(out + 6, ddsdde, sizeof ddsdde);
+  out[42] = pnewdt == 1.0 ? sse : NAN;
+}
+
+static void *cache_worker(void *arg) {
+  const int t = (int)(size_t)arg;
+  for (int r = 0; r < CACHE_REP; r++)
+    for (int j = 0; j < NPROPS_MAT; j++) {
+      const int k = (t % 2 ? NPROPS_MAT - 1 - j : j + 17 * t) % NPROPS_MAT;
+      double out[43];
+      umat_once(k, out);
+      if (r == 0) memcpy(cpar[t][k], out, sizeof out);
+      else if (memcmp(cpar[t][k], out, sizeof out) != 0) cpar[t][k][42] = NAN;
+    }
+  return NULL;
+}
+
+static void test_props_cache_contention(void **state) {
+  (void)state;
+  assert_int_equal(qrhi_props_cache_count(), 0); /* nothing in this process used umat_ yet */
+  const char *const models[3] = {"qr-neo-hookean", "qr-separable", "neo-hookean"};
+  for (int k = 0; k < NPROPS_MAT; k++) {
+    const qrh_model_type *t = qrh_model_find(models[k % 3]);
+    double p[QRH_MAX_PARAMS];
+    for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
+    p[0] *= 1.0 + 0.01 * k; /* a distinct first modulus per material */
+    qrh_material m;
+    qrh_error e;
+    assert_int_equal(qrh_material_setup(&m, t, NULL, p, qrh_model_nparam(t), &e), QRH_OK);
+    assert_int_equal(qrh_umat_props_encode(&m, QRH_UMAT_NLGEOM, cprops[k], 8, &cnprops[k], &e), QRH_OK);
+    /* the reference: the C API on the decoded material (not through the cache) */
+    qrh_material d;
+    int mode;
+    assert_int_equal(qrh_umat_props_decode(cprops[k], cnprops[k], &d, &mode, &e), QRH_OK);
+    double sig[6], dd[36], w;
+    assert_int_equal(qrh_eval_cauchy(&d, cF, &w, sig, dd, &e), QRH_OK);
+    memcpy(cref[k], sig, sizeof sig);
+    for (int a = 0; a < 6; a++)
+      for (int b = 0; b < 6; b++) cref[k][6 + a + 6 * b] = dd[6 * a + b];
+    cref[k][42] = w;
+  }
+  pthread_t th[NTHREAD];
+  for (int t = 0; t < NTHREAD; t++)
+    assert_int_equal(pthread_create(&th[t], NULL, cache_worker, (void *)(size_t)t), 0);
+  for (int t = 0; t < NTHREAD; t++) assert_int_equal(pthread_join(th[t], NULL), 0);
+  int differ = 0;
+  for (int t = 0; t < NTHREAD; t++)
+    for (int k = 0; k < NPROPS_MAT; k++) differ += memcmp(cpar[t][k], cref[k], sizeof cref[k]) != 0;
+  const int used = qrhi_props_cache_count();
+  printf("props cache: %d threads x %d repetitions x %d distinct PROPS: %d results differ from "
+         "the C API, %d of %d slots used\n", NTHREAD, CACHE_REP, NPROPS_MAT, differ, used,
+         QRHI_CACHE_SLOTS);
+  assert_int_equal(differ, 0);
+  assert_int_equal(used, QRHI_CACHE_SLOTS); /* full, and bounded */
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_threads_bitwise)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_threads_bitwise),
+                                     cmocka_unit_test(test_props_cache_contention)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,7 +27,7 @@ typedef struct {
   double *stress, *statev, *ddsdde, *sse, *pnewdt;
   double stran[6], dstran[6], dfgrd0[9], dfgrd1[9];
   double props[64];
-  int nprops, ndi, nshr, ntens, nstatv, noel, npt;
+  int nprops, ndi, nshr, ntens, nstatv, noel, npt, kinc;
 } call_t;
 
 static void fill(double *b, int n) {
@@ -52,6 +52,7 @@ static void call_init(call_t *c, int ndi, int nshr) {
   c->nstatv = 0;
   c->noel = 7;
   c->npt = 3;
+  c->kinc = 1;
   for (int k = 0; k < c->ntens; k++) c->stress[k] = 0.5 + k; /* "start of increment" */
   *c->pnewdt = 1.0;
   *c->sse = 0.0;
@@ -83,11 +84,11 @@ static void call_umat(umat_fn f, call_t *c, const char *name) {
   double spd = 0, scd = 0, rpl = 0, ddsddt[6] = {0}, drplde[6] = {0}, drpldt = 0;
   double time[2] = {0, 0}, dtime = 1, temp = 0, dtemp = 0, predef = 0, dpred = 0;
   double coords[3] = {0}, drot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, celent = 1;
-  int layer = 1, kspt = 1, kstep = 1, kinc = 1;
+  int layer = 1, kspt = 1, kstep = 1;
   f(c->stress, c->statev, c->ddsdde, c->sse, &spd, &scd, &rpl, ddsddt, drplde, &drpldt,
     c->stran, c->dstran, time, &dtime, &temp, &dtemp, &predef, &dpred, cm, &c->ndi, &c->nshr,
     &c->ntens, &c->nstatv, c->props, &c->nprops, coords, drot, c->pnewdt, &celent, c->dfgrd0,
-    c->dfgrd1, &c->noel, &c->npt, &layer, &kspt, &kstep, &kinc, (size_t)80);
+    c->dfgrd1, &c->noel, &c->npt, &layer, &kspt, &kstep, &c->kinc, (size_t)80);
 }
 
 static void set_F(call_t *c, const double F[9]) { /* row major -> column major */
@@ -312,6 +313,71 @@ static void test_total_lagrangian(void **state) {
     }
   }
   qrh_report("umat_tl_vs_eval_pk2", worst);
+}
+
+/* The stress-only option (PROPS(3) S digit, QRH_UMAT_STRESS_ONLY; `qrhyper props
+ * --explicit`): from KINC = 1 on STRESS and SSE are those of the full call, bit for bit,
+ * and DDSDDE is not written; with KINC = 0 (CalculiX's calls before the first increment,
+ * which feed its stable time increment) DDSDDE is written as in the full call. Every
+ * convention and layout: NLGEOM NTENS 6 / 4, plane stress, TL. */
+static void test_stress_only(void **state) {
+  (void)state;
+  qrh_rng r = {15};
+  static const struct { int ndi, nshr, conv, nstatv; const char *name; } lay[] = {
+      {3, 3, QRH_UMAT_NLGEOM, 0, "EXPL"}, {3, 1, QRH_UMAT_NLGEOM, 0, "EXPL"},
+      {2, 1, QRH_UMAT_AUTO, 1, "EXPL"},   {3, 3, QRH_UMAT_AUTO, 0, "@ABAQUS_EXPL"},
+      {3, 1, QRH_UMAT_TL, 0, "EXPL"}};
+  int checked = 0;
+  for (int im = 0; qrh_model_at(im); im++) {
+    qrh_material m;
+    material_of(qrh_model_at(im), im % 2, &m);
+    for (size_t l = 0; l < sizeof lay / sizeof lay[0]; l++) {
+      const double F[9] = {qrh_rng_uniform(&r, 0.8, 1.3), qrh_rng_uniform(&r, -0.3, 0.3), 0,
+                           qrh_rng_uniform(&r, -0.3, 0.3), qrh_rng_uniform(&r, 0.8, 1.3), 0,
+                           0, 0, qrh_rng_uniform(&r, 0.8, 1.2)};
+      call_t full, so, so0;
+      call_t *cs[3] = {&full, &so, &so0};
+      for (int w = 0; w < 3; w++) {
+        call_t *c = cs[w];
+        call_init(c, lay[l].ndi, lay[l].nshr);
+        c->nstatv = lay[l].nstatv;
+        encode(c, &m, lay[l].conv | (w ? QRH_UMAT_STRESS_ONLY : 0));
+        set_F(c, F);
+        for (int a = 0; a < c->ntens; a++) c->dstran[a] = 0.02 * (a + 1) - 0.05;
+        c->kinc = w == 2 ? 0 : 1;
+        call_umat(umat_, c, lay[l].name);
+        assert_true(*c->pnewdt == 1.0);
+        check_guards(c);
+      }
+      const int n = full.ntens;
+      assert_memory_equal(full.stress, so.stress, (size_t)n * sizeof(double));
+      assert_memory_equal(full.sse, so.sse, sizeof(double));
+      for (int k = 0; k < n * n; k++)
+        if (so.ddsdde[k] != SENT) fail_msg("%s layout %zu: DDSDDE written in a stress-only call", qrh_model_name(m.type), l);
+      assert_memory_equal(full.stress, so0.stress, (size_t)n * sizeof(double));
+      assert_memory_equal(full.ddsdde, so0.ddsdde, (size_t)n * n * sizeof(double));
+      checked++;
+    }
+  }
+  /* the option round-trips through the codec and is rejected beyond S = 1 */
+  qrh_material m, d;
+  assert_int_equal(qrh_material_init(&m, "qr-separable", NULL, (double[]){1.5, -18, 1, 5, 50}, 5, NULL), 0);
+  double props[16];
+  int n, mode;
+  qrh_error e;
+  assert_int_equal(qrh_umat_props_encode(&m, QRH_UMAT_TL | QRH_UMAT_STRESS_ONLY, props, 16, &n, &e), 0);
+  assert_true(props[2] == 1200.0);
+  assert_int_equal(qrh_umat_props_decode(props, n, &d, &mode, &e), 0);
+  assert_int_equal(mode, QRH_UMAT_TL | QRH_UMAT_STRESS_ONLY);
+  const double bad3[] = {2000, 1300, 1020, 1003, 999.5};
+  for (size_t k = 0; k < sizeof bad3 / sizeof bad3[0]; k++) {
+    props[2] = bad3[k];
+    assert_int_equal(qrh_umat_props_decode(props, n, &d, &mode, &e), QRH_ERR_ARG);
+    assert_non_null(strstr(e.msg, "PROPS(3)"));
+  }
+  assert_int_equal(qrh_umat_props_encode(&m, 8, props, 16, &n, &e), QRH_ERR_ARG);
+  printf("stress-only option: %d model x layout combinations, DDSDDE untouched at KINC = 1, "
+         "written at KINC = 0, stress bit-identical\n", checked);
 }
 
 /* Failure: PNEWDT cut, STRESS as passed in, DDSDDE defined, guards intact. */
@@ -542,7 +608,7 @@ int main(void) {
       cmocka_unit_test(test_nlgeom_ntens6_and_4), cmocka_unit_test(test_plane_stress),
       cmocka_unit_test(test_total_lagrangian),    cmocka_unit_test(test_props_errors),
       cmocka_unit_test(test_domain_failures),     cmocka_unit_test(test_threads),
-      cmocka_unit_test(test_report_once),
+      cmocka_unit_test(test_report_once),         cmocka_unit_test(test_stress_only),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -323,22 +323,36 @@ int qrh_material_identity_eigenvalues(const qrh_material *m, double eig[6], qrh_
 /* PROPS layout (NPROPS = 3 + 6 A + nparam exactly):
  *   PROPS(1)    model id (qrh_model_id), integer-valued
  *   PROPS(2)    case code (101..112 = I.1..I.12, 201..224 = II.1..II.24, 0 = II.1)
- *   PROPS(3)    option code V + 10 A + 100 M: V volumetric function (enum qrh_vol),
- *               A = 1 material axes follow, M convention 0 auto, 1 NLGEOM, 2 TL
+ *   PROPS(3)    option code V + 10 A + 100 M + 1000 S: V volumetric function (enum
+ *               qrh_vol), A = 1 material axes follow, M convention 0 auto, 1 NLGEOM, 2 TL,
+ *               S = 1 stress only (UMAT calls from explicit procedures: DDSDDE is left
+ *               untouched from KINC = 1 on; the calls before the first increment, KINC = 0,
+ *               where CalculiX reads the moduli for its stable time increment, still get
+ *               DDSDDE)
  *   PROPS(4..9) a1 a2 a3 b1 b2 b3 when A = 1 (qrh_material_set_axes)
  *   then        the model's parameters, kappa last.
  * The Fortran entry points umat_ (weak), umat (weak), qrhyper_umat_nlgeom_ and
- * qrhyper_umat_tl_ follow the Abaqus/Standard argument list (README "User material"). */
+ * qrhyper_umat_tl_ follow the Abaqus/Standard argument list (README "User material");
+ * vumat_ (weak) and vumat (weak) the Abaqus/Explicit one (same PROPS; README "Explicit
+ * dynamics"). Decoded materials are cached per distinct PROPS content (thread-safe,
+ * lock-free on a hit, bounded). */
 #define QRH_UMAT_PNEWDT_CUT 0.25
 #define QRH_UMAT_NHEAD 3 /* PROPS(1..3) */
 #define QRH_UMAT_NAXES 6 /* PROPS(4..9) when flagged */
-enum qrh_umat_mode { QRH_UMAT_AUTO = 0, QRH_UMAT_NLGEOM = 1, QRH_UMAT_TL = 2 };
+enum qrh_umat_mode {
+  QRH_UMAT_AUTO = 0,
+  QRH_UMAT_NLGEOM = 1,
+  QRH_UMAT_TL = 2,
+  QRH_UMAT_STRESS_ONLY = 4 /* flag (S digit), or-ed to one of the three conventions */
+};
 
-/* Decode PROPS (nprops values) into a validated material; *mode gets the M digit. Errors
- * name the PROPS index (1-based), the value and what was expected. */
+/* Decode PROPS (nprops values) into a validated material; *mode gets the M digit, or-ed
+ * with QRH_UMAT_STRESS_ONLY when S = 1. Errors name the PROPS index (1-based), the value
+ * and what was expected. */
 int qrh_umat_props_decode(const double *props, int nprops, qrh_material *m, int *mode,
                           qrh_error *err);
-/* The inverse: *n values into props (max available). */
+/* The inverse (mode: a convention, optionally | QRH_UMAT_STRESS_ONLY): *n values into
+ * props (max available). */
 int qrh_umat_props_encode(const qrh_material *m, int mode, double *props, int max, int *n,
                           qrh_error *err);
 /* NPROPS of a model, with or without axes. */

@@ -1,7 +1,7 @@
 /* abaqus.h - what the Abaqus-style interface adapters share (internal): the PROPS codec
- * is public (qrhyper.h: qrh_umat_props_*); the report-once table and the Fortran name
- * helpers are here. The UMAT (umat.c) is one adapter; a second FE interface joins as one
- * more file using the same pieces. */
+ * is public (qrhyper.h: qrh_umat_props_*); the decoded-material cache, the report-once
+ * table and the Fortran name helpers are here. The UMAT (umat.c) and the VUMAT (vumat.c)
+ * are two adapters over the same pieces. */
 #ifndef QRH_ABAQUS_H
 #define QRH_ABAQUS_H
 
@@ -11,11 +11,32 @@
 
 /* Length of a Fortran CHARACTER*80 name without trailing blanks/NULs (at most 80). */
 size_t qrhi_fortran_name_length(const char *name, size_t len);
+/* The hidden length clipped to the CHARACTER*80 (no scan of the name: cheap per call). */
+size_t qrhi_fortran_name_cap(size_t len);
 /* 1 for the first failure report of the material called name[0..n) in this process (every
  * later call for the same name returns 0); thread-safe (C11 atomics). */
 int qrhi_report_first(const char *name, size_t n);
 /* 1 when a (Fortran) material name starts with CalculiX's total-Lagrangian prefix
  * "@ABAQUS_" (case-insensitive). */
 int qrhi_is_calculix_tl_name(const char *name, size_t n);
+
+
+/* ---- the decoded-material cache (cache.c) ---- */
+#define QRHI_CACHE_SLOTS 64
+#define QRHI_CACHE_MAXPROPS (QRH_UMAT_NHEAD + QRH_UMAT_NAXES + QRH_MAX_PARAMS)
+/* What the adapters need of one PROPS content, computed once. */
+typedef struct qrhi_props_entry {
+  qrh_material m; /* decoded and validated */
+  int mode;       /* qrh_umat_props_decode's *mode: M digit | QRH_UMAT_STRESS_ONLY */
+  int D_ok;       /* D holds DDSDDE(F = I) */
+  double D[36];   /* small-strain elastic matrix, canonical order, global frame */
+} qrhi_props_entry;
+/* The entry of PROPS(1..nprops): a cached immutable entry (valid for the life of the
+ * process), or *scratch filled by a fresh decode (table full, or NPROPS beyond the largest
+ * layout), or NULL with err set when PROPS do not decode. Thread-safe, lock-free on a hit. */
+const qrhi_props_entry *qrhi_props_lookup(const double *props, int nprops,
+                                          qrhi_props_entry *scratch, qrh_error *err);
+/* Number of READY slots (tests). */
+int qrhi_props_cache_count(void);
 
 #endif

@@ -1,6 +1,6 @@
 /* props.c - the PROPS layout of the user-material adapters (qrhyper.h "Abaqus /
  * CalculiX user material"): decode a validated material from PROPS, encode one back.
- * Shared by every Abaqus-style interface (UMAT; the same layout for all). */
+ * Shared by every Abaqus-style interface (UMAT, VUMAT: the same layout for all). */
 #include <math.h>
 #include <string.h>
 
@@ -46,11 +46,12 @@ int qrh_umat_props_decode(const double *props, int nprops, qrh_material *m, int 
                          "PROPS(2) = %g is not a case code (0 default, 101..112 = I.1..I.12, "
                          "201..224 = II.1..II.24)",
                          props[1]);
-  if (!as_int(props[2], 0, 299, &opt) || (opt % 10) >= QRH_NVOL || (opt / 10) % 10 > 1)
+  if (!as_int(props[2], 0, 1299, &opt) || (opt % 10) >= QRH_NVOL || (opt / 10) % 10 > 1 ||
+      (opt / 100) % 10 > QRH_UMAT_TL)
     return qrhi_error_set(err, QRH_ERR_ARG,
-                         "PROPS(3) = %g is not an option code V + 10 A + 100 M (V volumetric "
-                         "0..%d, A axes 0/1, M convention 0 auto, 1 NLGEOM, 2 total "
-                         "Lagrangian)",
+                         "PROPS(3) = %g is not an option code V + 10 A + 100 M + 1000 S (V "
+                         "volumetric 0..%d, A axes 0/1, M convention 0 auto, 1 NLGEOM, 2 total "
+                         "Lagrangian, S 1 = stress only)",
                          props[2], QRH_NVOL - 1);
   const int vol = opt % 10, axes = (opt / 10) % 10;
   const int need = qrh_umat_nprops(type, axes), np = qrh_model_nparam(type);
@@ -81,7 +82,7 @@ int qrh_umat_props_decode(const double *props, int nprops, qrh_material *m, int 
                            props[4], props[5], props[6], props[7], props[8], e.msg);
     }
   }
-  *mode = opt / 100;
+  *mode = (opt / 100) % 10 | (opt >= 1000 ? QRH_UMAT_STRESS_ONLY : 0);
   return QRH_OK;
 }
 
@@ -90,15 +91,20 @@ int qrh_umat_props_encode(const qrh_material *m, int mode, double *props, int ma
   if (n) *n = 0;
   if (!m || !m->type || !props || !n)
     return qrhi_error_set(err, QRH_ERR_ARG, "qrh_umat_props_encode: NULL argument");
-  if (mode < QRH_UMAT_AUTO || mode > QRH_UMAT_TL)
-    return qrhi_error_set(err, QRH_ERR_ARG, "convention %d is not 0 auto, 1 NLGEOM, 2 TL", mode);
+  const int conv = mode & ~QRH_UMAT_STRESS_ONLY;
+  if (conv < QRH_UMAT_AUTO || conv > QRH_UMAT_TL)
+    return qrhi_error_set(err, QRH_ERR_ARG,
+                          "convention %d is not 0 auto, 1 NLGEOM, 2 TL (optionally | %d "
+                          "stress only)",
+                          mode, QRH_UMAT_STRESS_ONLY);
   const int need = qrh_umat_nprops(m->type, m->has_axes);
   if (max < need)
     return qrhi_error_set(err, QRH_ERR_ARG, "PROPS buffer of %d entries, need %d", max, need);
   int k = 0;
   props[k++] = m->type->id;
   props[k++] = m->kase ? m->kase->code : 0;
-  props[k++] = m->vol + 10 * (m->has_axes ? 1 : 0) + 100 * mode;
+  props[k++] = m->vol + 10 * (m->has_axes ? 1 : 0) + 100 * conv +
+               1000 * ((mode & QRH_UMAT_STRESS_ONLY) ? 1 : 0);
   if (m->has_axes) {
     for (int i = 0; i < 3; i++) props[k++] = m->axes[3 * i + 0]; /* a = e1 (column 0) */
     for (int i = 0; i < 3; i++) props[k++] = m->axes[3 * i + 1]; /* b = e2 (column 1) */

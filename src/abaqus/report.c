@@ -21,6 +21,11 @@ size_t qrhi_fortran_name_length(const char *name, size_t len) {
   return n;
 }
 
+size_t qrhi_fortran_name_cap(size_t len) {
+  if (len > 80) len = (uint32_t)len; /* as in qrhi_fortran_name_length */
+  return len > 80 ? 80 : len;
+}
+
 int qrhi_report_first(const char *name, size_t n) {
   uint_least64_t h = 1469598103934665603u;
   for (size_t k = 0; k < n; k++) h = (h ^ (unsigned char)name[k]) * 1099511628211u;

@@ -9,8 +9,10 @@
  *           (qrh_eval_cauchy; plane stress through qrh_eval_plane_stress).
  *   TL      (CalculiX @ABAQUS_): C = I + 2E from STRAN + DSTRAN, S and dS/dE
  *           (qrh_eval_pk2; THEORY section 5 "Total-Lagrangian exchange").
- * The PROPS codec (props.c) and the report-once table (report.c) are shared with any
- * other interface adapter. Nothing here is written outside the caller's arrays. */
+ * The PROPS codec (props.c), the decoded-material cache (cache.c) and the report-once
+ * table (report.c) are shared with the VUMAT (vumat.c). With the stress-only option
+ * (PROPS(3) S digit, `qrhyper props --explicit`) DDSDDE is not computed nor written from
+ * KINC = 1 on. Nothing here is written outside the caller's arrays. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -24,7 +26,8 @@ typedef struct umat_call {
   const double *stran, *dstran, *props, *dfgrd1;
   const char *cmname;
   size_t name_len;
-  int ndi, nshr, ntens, nstatv, nprops, noel, npt;
+  int ndi, nshr, ntens, nstatv, nprops, noel, npt, kinc;
+  int tangent; /* 0: stress only (PROPS(3) S digit, KINC >= 1): DDSDDE left untouched */
 } umat_call;
 
 /* Component maps of the three NTENS layouts into the canonical Voigt order. */
@@ -46,7 +49,10 @@ static void put_tangent(const umat_call *u, const int *map, const double t[36]) 
     for (int b = 0; b < n; b++) u->ddsdde[a + n * b] = t[6 * map[a] + map[b]];
 }
 
-static void fail(const umat_call *u, const qrh_material *m, int material_ok, const int *map,
+/* The failure response: PNEWDT cut, SSE = 0, DDSDDE the material's small-strain matrix
+ * (pe->D, cached with the material; the unit matrix without a material), one report per
+ * material name. */
+static void fail(const umat_call *u, const qrhi_props_entry *pe, const int *map,
                  const char *reason) {
   /* Abaqus passes a large PNEWDT, CalculiX -1 ("no request"): anything outside
    * (0, QRH_UMAT_PNEWDT_CUT] becomes the cut */
@@ -55,12 +61,10 @@ static void fail(const umat_call *u, const qrh_material *m, int material_ok, con
   if (u->sse) *u->sse = 0.0;
   if (map && u->ddsdde) {
     const int n = u->ntens;
-    qrh_point ref;
-    static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     int wrote = 0;
-    if (material_ok && qrh_eval(m, I, QRH_WANT_DDSDDE, &ref, NULL) == QRH_OK) {
+    if (pe && pe->D_ok) {
       double t[36];
-      if (map == MAP3) qrhi_plane_stress_condense(ref.ddsdde, t); else memcpy(t, ref.ddsdde, sizeof t);
+      if (map == MAP3) qrhi_plane_stress_condense(pe->D, t); else memcpy(t, pe->D, sizeof t);
       if (qrhi_all_finite(t, 36)) { /* huge moduli can overflow the condensation */
         put_tangent(u, map, t);
         wrote = 1;
@@ -81,44 +85,48 @@ static void fail(const umat_call *u, const qrh_material *m, int material_ok, con
 
 /* The evaluation's outcome into the caller's arrays: stress s (canonical), tangent t, W;
  * or the failure response (fail) when st is not QRH_OK. */
-static void put_result(const umat_call *u, const qrh_material *m, const int *map, int st,
+static void put_result(const umat_call *u, const qrhi_props_entry *pe, const int *map, int st,
                        const qrh_error *e, const double s[6], const double t[36], double w) {
   if (st != QRH_OK) {
-    fail(u, m, 1, map, e->msg);
+    fail(u, pe, map, e->msg);
     return;
   }
   for (int k = 0; k < u->ntens; k++) u->stress[k] = s[map[k]];
-  put_tangent(u, map, t);
+  if (u->tangent) put_tangent(u, map, t);
   *u->sse = w;
 }
 
-static void run(const umat_call *u, int entry_mode) {
+static void run(umat_call *u, int entry_mode) {
   const int *map = layout(u->ndi, u->nshr, u->ntens);
-  qrh_material m;
-  int mode;
   qrh_error e;
   char why[QRH_MSG_LEN + 64];
   if (!map) {
     snprintf(why, sizeof why,
              "NDI = %d, NSHR = %d, NTENS = %d is not supported (3/3/6, 3/1/4 or 2/1/3)", u->ndi,
              u->nshr, u->ntens);
-    fail(u, NULL, 0, NULL, why);
+    fail(u, NULL, NULL, why);
     return;
   }
-  if (qrh_umat_props_decode(u->props, u->nprops, &m, &mode, &e) != QRH_OK) {
-    fail(u, NULL, 0, map, e.msg);
+  /* the material of these PROPS, decoded once (cache.c); scratch only on a miss */
+  qrhi_props_entry scratch;
+  const qrhi_props_entry *pe = qrhi_props_lookup(u->props, u->nprops, &scratch, &e);
+  if (!pe) {
+    fail(u, NULL, map, e.msg);
     return;
   }
+  const qrh_material *m = &pe->m;
+  int mode = pe->mode & ~QRH_UMAT_STRESS_ONLY;
+  u->tangent = !(pe->mode & QRH_UMAT_STRESS_ONLY) || u->kinc < 1;
   if (mode == QRH_UMAT_AUTO) mode = entry_mode;
-  if (mode == QRH_UMAT_AUTO)
-    mode = qrhi_is_calculix_tl_name(u->cmname, qrhi_fortran_name_length(u->cmname, u->name_len))
+  if (mode == QRH_UMAT_AUTO) /* the prefix test reads at most 8 characters of the name */
+    mode = qrhi_is_calculix_tl_name(u->cmname, qrhi_fortran_name_cap(u->name_len))
                ? QRH_UMAT_TL
                : QRH_UMAT_NLGEOM;
   const int n = u->ntens;
   if (mode == QRH_UMAT_TL) {
     if (map == MAP3) {
-      fail(u, &m, 1, map, "plane stress (NTENS = 3) is not supported by the total-Lagrangian "
-                          "convention");
+      fail(u, pe, map, "plane stress (NTENS = 3) is not supported by the total-Lagrangian "
+                       "convention");
       return;
     }
     /* THEORY section 5: C = I + 2E; E in Voigt form with engineering shears. */
@@ -128,8 +136,8 @@ static void run(const umat_call *u, int entry_mode) {
       c[map[k]] = map[k] < 3 ? 1.0 + 2.0 * Ek : Ek;
     }
     double S[6], dd[36], w; /* the lean entry: S and dS/dE only */
-    const int st = qrh_eval_pk2(&m, c, &w, S, dd, &e);
-    put_result(u, &m, map, st, &e, S, dd, w);
+    const int st = qrh_eval_pk2(m, c, &w, S, u->tangent ? dd : NULL, &e);
+    put_result(u, pe, map, st, &e, S, dd, w);
     return;
   }
   /* NLGEOM: F from DFGRD1 (column-major: DFGRD1(i,j) = d[i + 3j]). */
@@ -138,8 +146,8 @@ static void run(const umat_call *u, int entry_mode) {
     for (int j = 0; j < 3; j++) F[3 * i + j] = u->dfgrd1[i + 3 * j];
   if (map != MAP3) { /* the lean entry: Cauchy stress and DDSDDE only */
     double sig[6], dd[36], w;
-    const int st = qrh_eval_cauchy(&m, F, &w, sig, dd, &e);
-    put_result(u, &m, map, st, &e, sig, dd, w);
+    const int st = qrh_eval_cauchy(m, F, &w, sig, u->tangent ? dd : NULL, &e);
+    put_result(u, pe, map, st, &e, sig, dd, w);
     return;
   }
   /* Plane stress: the core's solve (qrh_eval_plane_stress), started from STATEV(1) when
@@ -148,8 +156,8 @@ static void run(const umat_call *u, int entry_mode) {
                    ? u->statev[0]
                    : F[8];
   double sig[6], t[36], w;
-  const int st = qrh_eval_plane_stress(&m, F, &f33, &w, sig, t, &e);
-  put_result(u, &m, map, st, &e, sig, t, w);
+  const int st = qrh_eval_plane_stress(m, F, &f33, &w, sig, u->tangent ? t : NULL, &e);
+  put_result(u, pe, map, st, &e, sig, t, w);
   if (st == QRH_OK && u->nstatv >= 1 && u->statev) u->statev[0] = f33;
 }
 
@@ -157,19 +165,20 @@ static void entry(int entry_mode, double *STRESS, double *STATEV, double *DDSDDE
                   const double *STRAN, const double *DSTRAN, const char *CMNAME, const int *NDI,
                   const int *NSHR, const int *NTENS, const int *NSTATV, const double *PROPS,
                   const int *NPROPS, double *PNEWDT, const double *DFGRD1, const int *NOEL,
-                  const int *NPT, size_t CMNAME_len) {
+                  const int *NPT, const int *KINC, size_t CMNAME_len) {
   umat_call u = {
       .stress = STRESS, .statev = STATEV, .ddsdde = DDSDDE, .sse = SSE, .pnewdt = PNEWDT,
       .stran = STRAN, .dstran = DSTRAN, .props = PROPS, .dfgrd1 = DFGRD1,
       .cmname = CMNAME, .name_len = CMNAME_len,
       .ndi = NDI ? *NDI : -1, .nshr = NSHR ? *NSHR : -1, .ntens = NTENS ? *NTENS : -1,
       .nstatv = NSTATV ? *NSTATV : 0, .nprops = NPROPS ? *NPROPS : 0,
-      .noel = NOEL ? *NOEL : -1, .npt = NPT ? *NPT : -1,
+      .noel = NOEL ? *NOEL : -1, .npt = NPT ? *NPT : -1, .kinc = KINC ? *KINC : 0,
+      .tangent = 1,
   };
   if (!STRESS || !DDSDDE || !SSE || !PNEWDT || !STRAN || !DSTRAN || !DFGRD1 || !PROPS) {
     umat_call v = u;
     v.ntens = 0; /* nothing can be written safely but PNEWDT */
-    fail(&v, NULL, 0, NULL, "NULL argument array");
+    fail(&v, NULL, NULL, "NULL argument array");
     return;
   }
   run(&u, entry_mode);
@@ -177,12 +186,11 @@ static void entry(int entry_mode, double *STRESS, double *STATEV, double *DDSDDE
 
 #define QRH_UMAT_PASS                                                                    \
   STRESS, STATEV, DDSDDE, SSE, STRAN, DSTRAN, CMNAME, NDI, NSHR, NTENS, NSTATV, PROPS,   \
-      NPROPS, PNEWDT, DFGRD1, NOEL, NPT, CMNAME_len
+      NPROPS, PNEWDT, DFGRD1, NOEL, NPT, KINC, CMNAME_len
 #define QRH_UMAT_UNUSED                                                                  \
   (void)SPD, (void)SCD, (void)RPL, (void)DDSDDT, (void)DRPLDE, (void)DRPLDT, (void)TIME, \
       (void)DTIME, (void)TEMP, (void)DTEMP, (void)PREDEF, (void)DPRED, (void)COORDS,     \
-      (void)DROT, (void)CELENT, (void)DFGRD0, (void)LAYER, (void)KSPT, (void)KSTEP,      \
-      (void)KINC
+      (void)DROT, (void)CELENT, (void)DFGRD0, (void)LAYER, (void)KSPT, (void)KSTEP
 
 /* umat_ and umat are weak: a user's own UMAT (e.g. the Abaqus shim of the README, which
  * calls qrhyper_umat_nlgeom_) overrides them when linked with libqrhyper.a or .so. */

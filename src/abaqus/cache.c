@@ -1,0 +1,104 @@
+/* cache.c - the decoded-material cache of the user-material adapters (abaqus.h): PROPS are
+ * decoded, validated and the material set up once per distinct PROPS content, not once per
+ * call (issue 14: decoding and set-up were 10 % of a CalculiX run).
+ *
+ * A fixed table of QRHI_CACHE_SLOTS slots with open addressing (linear probing), keyed on
+ * the bit pattern of the NPROPS values and NPROPS itself (not on the material name: CalculiX
+ * and Abaqus pass the constants, interpolated for temperature, on every call). A slot goes
+ * EMPTY -> BUSY (claimed by compare-exchange) -> READY (published with a release store) and
+ * never changes again, so a hit is a hash, a few acquire loads and one memcmp: no lock, no
+ * write. Two threads missing the same PROPS at once may both insert it (two equal READY
+ * slots, both correct). Only successful decodes are cached; when the table is full the
+ * material is decoded into the caller's scratch entry on every call (correct, slower).
+ * Bounded: QRHI_CACHE_SLOTS entries of a few hundred bytes, static storage, no heap. */
+#include <stdatomic.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "abaqus.h"
+
+enum { SLOT_EMPTY = 0, SLOT_BUSY = 1, SLOT_READY = 2 };
+
+typedef struct cache_slot {
+  _Atomic int state;
+  uint64_t hash;
+  int nprops;
+  double props[QRHI_CACHE_MAXPROPS];
+  qrhi_props_entry entry;
+} cache_slot;
+
+static cache_slot table[QRHI_CACHE_SLOTS];
+
+/* A 64-bit hash of the values' bit patterns and their number (word-wise multiply-xorshift:
+ * a few cycles per value, unlike a byte-wise hash). */
+static uint64_t props_hash(const double *props, int n) {
+  uint64_t h = 0x9E3779B97F4A7C15u ^ (uint64_t)(unsigned)n;
+  for (int k = 0; k < n; k++) {
+    uint64_t w;
+    memcpy(&w, props + k, sizeof w);
+    h = (h ^ w) * 0xBF58476D1CE4E5B9u;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+static int same_props(const cache_slot *s, uint64_t h, const double *props, int n) {
+  return s->hash == h && s->nprops == n && memcmp(s->props, props, (size_t)n * sizeof *props) == 0;
+}
+
+/* Decode and complete an entry: the material, its PROPS(3) options and the small-strain
+ * matrix D = DDSDDE(F = I) in the global frame (the VUMAT's packaging call). */
+static int decode_entry(const double *props, int n, qrhi_props_entry *e, qrh_error *err) {
+  memset(e, 0, sizeof *e);
+  const int st = qrh_umat_props_decode(props, n, &e->m, &e->mode, err);
+  if (st != QRH_OK) return st;
+  static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  qrh_point pt;
+  e->D_ok = qrh_eval(&e->m, I, QRH_WANT_DDSDDE, &pt, NULL) == QRH_OK;
+  if (e->D_ok) memcpy(e->D, pt.ddsdde, sizeof e->D);
+  return QRH_OK;
+}
+
+const qrhi_props_entry *qrhi_props_lookup(const double *props, int nprops,
+                                          qrhi_props_entry *scratch, qrh_error *err) {
+  const int cacheable = props && nprops > 0 && nprops <= QRHI_CACHE_MAXPROPS;
+  uint64_t h = 0;
+  if (cacheable) {
+    h = props_hash(props, nprops);
+    for (int k = 0; k < QRHI_CACHE_SLOTS; k++) {
+      const cache_slot *s = &table[(h + (uint64_t)k) % QRHI_CACHE_SLOTS];
+      const int st = atomic_load_explicit(&s->state, memory_order_acquire);
+      if (st == SLOT_EMPTY) break; /* an entry for h would sit before the first empty slot */
+      if (st == SLOT_READY && same_props(s, h, props, nprops)) return &s->entry;
+    }
+  }
+  if (decode_entry(props, nprops, scratch, err) != QRH_OK) return NULL;
+  if (!cacheable) return scratch;
+  for (int k = 0; k < QRHI_CACHE_SLOTS; k++) {
+    cache_slot *s = &table[(h + (uint64_t)k) % QRHI_CACHE_SLOTS];
+    int st = atomic_load_explicit(&s->state, memory_order_acquire);
+    if (st == SLOT_READY && same_props(s, h, props, nprops)) return &s->entry;
+    if (st != SLOT_EMPTY) continue;
+    int empty = SLOT_EMPTY;
+    if (!atomic_compare_exchange_strong_explicit(&s->state, &empty, SLOT_BUSY,
+                                                 memory_order_acq_rel, memory_order_acquire)) {
+      /* another thread claimed it first: look at what it holds once published */
+      if (empty == SLOT_READY && same_props(s, h, props, nprops)) return &s->entry;
+      continue;
+    }
+    s->hash = h;
+    s->nprops = nprops;
+    memcpy(s->props, props, (size_t)nprops * sizeof *props);
+    s->entry = *scratch;
+    atomic_store_explicit(&s->state, SLOT_READY, memory_order_release);
+    return &s->entry;
+  }
+  return scratch; /* table full */
+}
+
+int qrhi_props_cache_count(void) {
+  int n = 0;
+  for (int k = 0; k < QRHI_CACHE_SLOTS; k++)
+    n += atomic_load_explicit(&table[k].state, memory_order_acquire) == SLOT_READY;
+  return n;
+}
