@@ -71,6 +71,10 @@ $(MODEL_OBJ): $(B)/obj/models/%.o: models/%.c src/core/model_instance.c
 	$(CC) $(ALL_CFLAGS) -DQRH_MODEL_SOURCE='"$(notdir $<)"' -MMD -MP -MT $@ -c \
 	  src/core/model_instance.c -o $@
 
+# The lane instances pass 8-double vectors between always-inline helpers; GCC's note about
+# the ABI of such arguments concerns exported functions only (there are none).
+$(MODEL_OBJ) $(B)/obj/src/core/block.o: ALL_CFLAGS += -Wno-psabi
+
 $(STATIC): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^

@@ -18,9 +18,16 @@
  * the repetitions; a ratio is the median over repetitions of the variant's time divided
  * by (a)'s time in the same repetition (same process, adjacent passes). Then the array
  * entry qrh_eval_cauchy_many against a loop of single qrh_eval_cauchy calls (blocks of
- * 1000 points). Before timing it checks that the variants agree with each other (baseline
- * vs library neo-Hookean, QR route vs classical, LAPACK vs Gram-Schmidt) and fails
- * (exit 1) if they do not. This is a benchmark: nothing here asserts a time. */
+ * 1000 points). Then the batched stress kernel of explicit codes (src/core/block.c), stress
+ * only, in blocks of BENCH_SOA = 128 points in structure-of-arrays layout, qr-separable I.1
+ * and qr-neo-hookean II.1, once per instruction set the CPU supports (SSE2, AVX2,
+ * AVX-512), and the VUMAT block path (vumat_ with nblock = 128: the stretch U of each point
+ * in, corotational stress out); ratios again to (a) stress in the same repetition.
+ * Before timing it checks that the variants agree with each other (baseline vs library
+ * neo-Hookean, QR route vs classical, LAPACK vs Gram-Schmidt, block kernel vs
+ * qrh_eval_cauchy, the instruction sets with each other) and fails (exit 1) if they do
+ * not. This is a benchmark: nothing here asserts a time. The last line is
+ * `ratio block stress qr-separable=X qr-neo-hookean=Y` (best instruction set). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -35,6 +42,8 @@
 #define BENCH_MAXV 16
 #define BENCH_MAXREP 101
 #define BENCH_BLOCK 1000
+#define BENCH_SOA 128
+#define BENCH_MAXB 8
 
 static volatile double bench_sink;
 
@@ -63,8 +72,8 @@ static void bench_rotation(bench_rng *r, double Q[9]) {
   Q[6] = 2 * (x * z - w * y), Q[7] = 2 * (y * z + w * x), Q[8] = 1 - 2 * (x * x + y * y);
 }
 
-/* F = Q1 (Q2 diag(s) Q2^T), s_i uniform in [0.5, 2]. */
-static void bench_deformation(bench_rng *r, double F[9]) {
+/* F = Q1 U, U = Q2 diag(s) Q2^T, s_i uniform in [0.5, 2]; U (may be NULL) gets the stretch. */
+static void bench_deformation(bench_rng *r, double F[9], double *Uout) {
   double Q1[9], Q2[9], U[9], s[3];
   bench_rotation(r, Q1);
   bench_rotation(r, Q2);
@@ -81,6 +90,62 @@ static void bench_deformation(bench_rng *r, double F[9]) {
       for (int k = 0; k < 3; k++) a += Q1[3 * i + k] * U[3 * k + j];
       F[3 * i + j] = a;
     }
+  if (Uout) memcpy(Uout, U, sizeof U);
+}
+
+static double bench_now(void);
+
+/* The batched kernel over all points, blocks of BENCH_SOA in SoA layout (Fsoa: block b,
+ * component c, point j at Fsoa[(9 b + c) BENCH_SOA + j]); vumat: the VUMAT path (Usoa in
+ * its (nblock, 6) layout). Returns ns per point, -1 on a failure. */
+typedef struct {
+  const char *label;
+  const qrh_material *m;
+  double props[8];
+  int nprops;
+  int isa;   /* QRHI_ISA_*, or -1: the VUMAT block path */
+  int model; /* 0 qr-separable, 1 qr-neo-hookean */
+} bench_block;
+
+static double *bench_Fsoa, *bench_Usoa, *bench_Ssoa, *bench_Wsoa;
+
+static double bench_block_pass(const bench_block *b, int n) {
+  const int nb = n / BENCH_SOA;
+  double acc = 0;
+  double t0 = bench_now();
+  if (b->isa >= 0) {
+    for (int k = 0; k < nb; k++) {
+      const double *Fp[9];
+      double *sp[6];
+      for (int c = 0; c < 9; c++) Fp[c] = bench_Fsoa + (size_t)(9 * k + c) * BENCH_SOA;
+      for (int c = 0; c < 6; c++) sp[c] = bench_Ssoa + (size_t)c * BENCH_SOA;
+      if (qrhi_stress_block(b->m, b->isa, BENCH_SOA, Fp, 1, sp, 1, bench_Wsoa, NULL, NULL) != BENCH_SOA)
+        return -1;
+      acc += bench_Ssoa[0];
+    }
+  } else {
+    static double zero[9 * BENCH_SOA], state[BENCH_SOA], eo[BENCH_SOA], ei[BENCH_SOA];
+    static double dens[BENCH_SOA], one[9 * BENCH_SOA];
+    if (dens[0] != 1.0)
+      for (int j = 0; j < BENCH_SOA; j++) {
+        dens[j] = 1.0;
+        for (int c = 0; c < 9; c++) one[c * BENCH_SOA + j] = c < 3 ? 1.0 : 0.0;
+      }
+    const int nblock = BENCH_SOA, ndir = 3, nshr = 3, nstatev = 1, nfieldv = 0, lanneal = 0;
+    const double step = 1.0, total = 1.0, dt = 1e-6;
+    char name[80];
+    memset(name, ' ', sizeof name);
+    memcpy(name, "BENCH", 5);
+    for (int k = 0; k < nb; k++) {
+      const double *U = bench_Usoa + (size_t)6 * BENCH_SOA * k;
+      vumat_(&nblock, &ndir, &nshr, &nstatev, &nfieldv, &b->nprops, &lanneal, &step, &total, &dt,
+             name, zero, zero, b->props, dens, zero, zero, zero, U, one, zero, zero, state, eo,
+             eo, zero, U, one, zero, bench_Ssoa, state, ei, eo, sizeof name);
+      acc += bench_Ssoa[0];
+    }
+  }
+  bench_sink = acc;
+  return 1e9 * (bench_now() - t0) / (nb * BENCH_SOA);
 }
 
 static double bench_now(void) {
@@ -229,7 +294,7 @@ int cli_bench(int argc, char **argv) {
     return cli_fail("bench", "--seed %g: need an integer in [0, 9e15]", ds);
   const int n = (int)dn, reps = (int)dr;
 
-  double *F = malloc(sizeof(double) * 15 * (size_t)n); /* F (n x 9), then C (n x 6) */
+  double *F = malloc(sizeof(double) * 36 * (size_t)n); /* F (n x 9), C (n x 6), SoA F, U */
   /* one block of array-entry outputs: W, sigma (x 6), DDSDDE (x 36) */
   double *blk = malloc(sizeof(double) * 43 * BENCH_BLOCK);
   if (!F || !blk) {
@@ -239,8 +304,22 @@ int cli_bench(int argc, char **argv) {
   }
   double *blk_w = blk, *blk_s = blk + BENCH_BLOCK, *blk_d = blk + 7 * BENCH_BLOCK;
   bench_rng rng = {(uint64_t)ds};
-  for (int k = 0; k < n; k++) bench_deformation(&rng, F + 9 * k);
   bench_C = F + 9 * (size_t)n; /* allocated with F */
+  bench_Fsoa = F + 15 * (size_t)n;
+  bench_Usoa = F + 24 * (size_t)n;
+  double Sblk[8 * BENCH_SOA];
+  bench_Ssoa = Sblk;
+  bench_Wsoa = Sblk + 6 * BENCH_SOA;
+  for (int k = 0; k < n; k++) {
+    double U[9];
+    bench_deformation(&rng, F + 9 * k, U);
+    /* SoA copies per block of BENCH_SOA (the tail beyond the last whole block is unused) */
+    if (k >= (n / BENCH_SOA) * BENCH_SOA) continue;
+    const size_t b = (size_t)(k / BENCH_SOA), j = (size_t)(k % BENCH_SOA);
+    for (int c = 0; c < 9; c++) bench_Fsoa[(9 * b + (size_t)c) * BENCH_SOA + j] = F[9 * k + c];
+    static const int vu[6] = {0, 4, 8, 1, 5, 2}; /* VUMAT order 11 22 33 12 23 31 */
+    for (int c = 0; c < 6; c++) bench_Usoa[(6 * b + (size_t)c) * BENCH_SOA + j] = U[vu[c]];
+  }
   for (int k = 0; k < n; k++) {
     static const int vi[6] = {0, 1, 2, 0, 0, 1}, vj[6] = {0, 1, 2, 1, 2, 2};
     const double *f = F + 9 * k;
@@ -273,6 +352,29 @@ int cli_bench(int argc, char **argv) {
     free(blk);
     return 2;
   }
+  /* the batched kernel: qr-separable I.1 (v[first_c]) and qr-neo-hookean II.1 (v[2]) */
+  bench_block bv[BENCH_MAXB];
+  int nbv = 0;
+  static const char *const blab[2][QRHI_NISA] = {
+      {"(g)  qr-separable I.1 block, SSE2", "(g)  qr-separable I.1 block, AVX2",
+       "(g)  qr-separable I.1 block, AVX-512"},
+      {"(g)  qr-neo-hookean II.1 block, SSE2", "(g)  qr-neo-hookean II.1 block, AVX2",
+       "(g)  qr-neo-hookean II.1 block, AVX-512"}};
+  for (int mdl = 0; mdl < 2; mdl++) {
+    for (int isa = 0; isa < QRHI_NISA; isa++)
+      if (qrhi_lane_isa_supported(isa))
+        bv[nbv++] = (bench_block){blab[mdl][isa], mdl ? &v[2].m : &v[first_c].m, {0}, 0, isa, mdl};
+    bench_block *vb = &bv[nbv++];
+    *vb = (bench_block){mdl ? "(h)  qr-neo-hookean II.1, vumat_ nblock 128"
+                            : "(h)  qr-separable I.1, vumat_ nblock 128",
+                        mdl ? &v[2].m : &v[first_c].m, {0}, 0, -1, mdl};
+    qrh_error e;
+    if (qrh_umat_props_encode(vb->m, QRH_UMAT_AUTO, vb->props, 8, &vb->nprops, &e)) {
+      free(F);
+      free(blk);
+      return cli_fail("bench", "%s", e.msg);
+    }
+  }
 
   /* Consistency of what is timed (first 1000 points). */
   const int nchk = 1000;
@@ -292,7 +394,37 @@ int cli_bench(int argc, char **argv) {
          nchk, e_a, e_b, e_d);
   /* Round-off bound for agreement between independent codings; the alpha = -18 stretch
    * term amplifies round-off in l for (d), hence the wider bound there. */
-  if (fail || e_a > 1e-12 || e_b > 1e-12 || e_d > 1e-9) {
+  /* the block kernel against qrh_eval_cauchy (relative to max |sigma|; the lanes run the
+   * scalar path's own kernels, so 0 is expected) and the instruction sets bitwise */
+  double e_g = 0;
+  int isa_differ = 0;
+  {
+    double ref[2][6 * BENCH_SOA], sb[6 * BENCH_SOA];
+    for (int mdl = 0; mdl < 2; mdl++) {
+      const qrh_material *m = mdl ? &v[2].m : &v[first_c].m;
+      for (int isa = 0; isa < QRHI_NISA; isa++) {
+        if (!qrhi_lane_isa_supported(isa)) continue;
+        const double *Fp[9];
+        double *sp[6];
+        for (int c = 0; c < 9; c++) Fp[c] = bench_Fsoa + (size_t)c * BENCH_SOA;
+        for (int c = 0; c < 6; c++) sp[c] = sb + c * BENCH_SOA;
+        if (qrhi_stress_block(m, isa, BENCH_SOA, Fp, 1, sp, 1, NULL, NULL, NULL) != BENCH_SOA) fail = 1;
+        if (isa == 0) memcpy(ref[mdl], sb, sizeof sb);
+        else isa_differ += memcmp(ref[mdl], sb, sizeof sb) != 0;
+        for (int j = 0; j < BENCH_SOA; j++) {
+          double s[6], mx = 0, d = 0;
+          if (qrh_eval_cauchy(m, F + 9 * j, NULL, s, NULL, NULL)) fail = 1;
+          for (int c = 0; c < 6; c++)
+            mx = fmax(mx, fabs(s[c])), d = fmax(d, fabs(s[c] - sb[c * BENCH_SOA + j]));
+          e_g = fmax(e_g, d / mx);
+        }
+      }
+    }
+  }
+  printf("check: block kernel vs qrh_eval_cauchy max rel. difference %.2e (%.2f ulp), "
+         "instruction sets %s\n", e_g, e_g / 2.220446049250313e-16,
+         isa_differ ? "DIFFER" : "bit-identical");
+  if (fail || e_a > 1e-12 || e_b > 1e-12 || e_d > 1e-9 || e_g > 4 * 2.220446049250313e-16 || isa_differ) {
     free(F);
     free(blk);
     fprintf(stderr, "qrhyper bench: variants disagree (or an evaluation failed): not timing\n");
@@ -300,7 +432,7 @@ int cli_bench(int argc, char **argv) {
   }
 
   /* Interleaved timing. */
-  static double ts[BENCH_MAXV][2][BENCH_MAXREP];
+  static double ts[BENCH_MAXV][2][BENCH_MAXREP], tb[BENCH_MAXB][BENCH_MAXREP];
   double tm[2][BENCH_MAXREP], tl[2][BENCH_MAXREP];
   qrh_error e;
   for (int r = 0; r < reps; r++) {
@@ -314,6 +446,15 @@ int cli_bench(int argc, char **argv) {
         }
         ts[k][t][r] = x;
       }
+    for (int k = 0; k < nbv; k++) {
+      const double x = bench_block_pass(&bv[k], n);
+      if (x < 0) {
+        free(F);
+        free(blk);
+        return cli_fail("bench", "%s: evaluation failed", bv[k].label);
+      }
+      tb[k][r] = x;
+    }
     /* Array entry vs a loop of single calls, qr-separable I.1, blocks of 1000. */
     for (int t = 0; t < 2; t++) {
       const qrh_material *m = &v[first_c].m;
@@ -374,7 +515,24 @@ int cli_bench(int argc, char **argv) {
     rt = fmax(rt, rat[k][1]);
     rs = fmax(rs, rat[k][0]);
   }
+  /* the batched kernel, stress only: ratio to (a) stress of the same repetition */
+  double bmed[BENCH_MAXB], brat[BENCH_MAXB], best[2] = {0, 0};
+  for (int k = 0; k < nbv; k++) {
+    double q[BENCH_MAXREP];
+    for (int r = 0; r < reps; r++) q[r] = tb[k][r] / ts[0][0][r];
+    brat[k] = bench_median(q, reps);
+    bmed[k] = bench_median(tb[k], reps);
+  }
+  const int isa_best = qrhi_lane_isa_best();
+  printf("\nbatched stress kernel (src/core/block.c), blocks of %d points, SoA, stress only "
+         "(ratio to (a) stress):\n", BENCH_SOA);
+  for (int k = 0; k < nbv; k++) {
+    printf("%-46s %8.1f ns %7.2f%s\n", bv[k].label, bmed[k], brat[k],
+           bv[k].isa == isa_best ? "  (best on this CPU)" : "");
+    if (bv[k].isa == isa_best) best[bv[k].model] = brat[k];
+  }
   printf("\nratio qr-separable stress+tangent=%.3f stress=%.3f\n", rt, rs);
+  printf("ratio block stress qr-separable=%.3f qr-neo-hookean=%.3f\n", best[0], best[1]);
   free(F);
   free(blk);
   return 0;

@@ -13,6 +13,8 @@ static const qrh_param_info qrnh_params[QRNH_NPARAM] = {
     QRH_PARAM(QRNH_MU, "mu", "kPa", 0, QRH_INF, QRH_PARAM_LO_OPEN, 1.0, "shear modulus"),
 };
 QRH_DECLARE_QR_DIRECT(qrnh_energy_r);
+QRH_DECLARE_QR_DIRECT_LANES(qrnh_energy_r); /* the batched stress kernel's instance */
+#define QRH_MODEL_LANES_QR_DIRECT qrnh_energy_r
 static void qrnh_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   (void)t;
   qrhi_moduli_isotropic(o, p[QRNH_MU]);
@@ -26,6 +28,7 @@ const qrh_model_type qrhi_model_qr_neo_hookean = {
     .param = qrnh_params,
     .moduli = qrnh_moduli,
     QRH_USE_QR_DIRECT(qrnh_energy_r),
+    QRH_LANES(qrnh_energy_r),
 };
 #endif
 
@@ -39,7 +42,7 @@ static int QFN(qrnh_energy_r)(const qrh_material *m, const QS *p, const QS r[6],
   const QS J = r[0] * r[1] * r[2], iJ = 1.0 / J;
   const QS ir[3] = {r[1] * r[2] * iJ, r[0] * r[2] * iJ, r[0] * r[1] * iJ};
   const QS c = 1.0 / (QCBRT(J) * QCBRT(J));
-  QS S = 0;
+  QS S = {0};
   for (int a = 0; a < 6; a++) S += r[a] * r[a];
   *W = 0.5 * mu * (c * S - 3.0) + *W;
   const QS h = 0.5 * mu;
@@ -49,11 +52,13 @@ static int QFN(qrnh_energy_r)(const qrh_material *m, const QS *p, const QS r[6],
   if (!Hr) return QRH_OK;
   for (int a = 0; a < 6; a++)
     for (int b = 0; b < 6; b++) {
-      QS x = a == b ? mu * c : 0.0;
+      QS x = {0};
+      if (a == b) x = mu * c;
       if (a < 3) x += mu * ca[a] * r[b];
       if (b < 3) x += mu * ca[b] * r[a];
       if (a < 3 && b < 3) {
-        const QS cab = (4.0 / 9.0) * c * ir[a] * ir[b] + (a == b ? (2.0 / 3.0) * c * ir[a] * ir[a] : 0.0);
+        QS cab = (4.0 / 9.0) * c * ir[a] * ir[b];
+        if (a == b) cab += (2.0 / 3.0) * c * ir[a] * ir[a];
         x += h * cab * S + Hr[6 * a + b];
       }
       Hr[6 * a + b] = x;

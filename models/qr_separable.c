@@ -21,7 +21,9 @@
  *     h'' = mu_c (1 + 2 beta_c g^2) e^{beta_c g^2};
  *   polynomial h = c1 g^2 + c2 g^4 + c3 g^6, h' = 2c1 g + 4c2 g^3 + 6c3 g^5,
  *     h'' = 2c1 + 12c2 g^2 + 30c3 g^4.
- * All exponentials of a point are evaluated at once (QVEXP).
+ * All exponentials of a point are evaluated at once (QVEXP). The file also compiles as the
+ * lane instance of the batched stress kernel (qrhyper/model.h: eight points per call,
+ * QRE only on parameters).
  * Small strain (F -> I): shear modulus from stretching sum_p mu_p (Ogden type; since
  * sum_i l_i^a - 3 = a^2/2 sum_i (ln l_i)^2 + O(eps^3)) or mu (log-quadratic); from simple
  * shear c: mu_c (exponential) or 2 c1_c (polynomial), since g_c = 2 eps_c + O(eps^2) in
@@ -94,6 +96,8 @@ static const qrsf_config qrs_cfg[8] = {
 };
 
 QRH_DECLARE_SEPARABLE(qrsf_separable);
+QRH_DECLARE_SEPARABLE_LANES(qrsf_separable); /* the batched stress kernel's instance */
+#define QRH_MODEL_LANES_SEPARABLE qrsf_separable
 
 static void qrsf_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o) {
   const qrsf_config *c = (const qrsf_config *)t->config;
@@ -121,6 +125,7 @@ static void qrsf_moduli(const qrh_model_type *t, const double *p, qrh_moduli *o)
       .config = &qrs_cfg[k],                                                        \
       .moduli = qrsf_moduli,                                                        \
       QRH_USE_SEPARABLE(qrsf_separable),                                            \
+      QRH_LANES(qrsf_separable),                                                    \
   }
 
 QRS_DESC(qrhi_model_qr_separable, "qr-separable", 30,
@@ -179,7 +184,7 @@ QRSF_INLINE int QFN(qrsf_terms)(const QS *p, const QS e[3], const QS g[3], int t
     for (int c = 0; c < 3; c++) x[nx++] = p[s0 + (per_comp ? c * ns : 0) + 1] * g[c] * g[c];
   QVEXP(nx, x, ex, em1);
   for (int i = 0; i < 3; i++) {
-    QS df = 0, d2f = 0;
+    QS df = {0}, d2f = {0};
     if (nt == 0) {
       w += p[QRSF_MULOG] * e[i] * e[i];
       df = 2.0 * p[QRSF_MULOG] * e[i];

@@ -3,7 +3,7 @@
 #                   only `pkg-config --cflags --libs qrhyper` (plus the sanitizer flags
 #                   when SAN=1: an ASan library needs the ASan runtime first); run it
 #   check-symbols   nm -D --defined-only libqrhyper.so lists exactly the functions declared
-#                   in include/qrhyper/qrhyper.h (qrh_* and the UMAT entries), no data
+#                   in include/qrhyper/qrhyper.h (qrh_*, the UMAT and VUMAT entries), no data
 #   check-version   `qrhyper --version` == QRH_VERSION_STRING == Makefile VERSION
 #   check-san       the whole unit suite built with ASan + UBSan ($(MAKE) SAN=1 check-unit)
 #   check-valgrind  valgrind --error-exitcode=1 on the core unit tests (tests/test_core*.c)
@@ -46,17 +46,17 @@ check-symbols: $(SHARED)
 	@nm -D --defined-only $(SHARED) | awk '{print $$NF}' | sort > $(B)/exported-symbols.txt
 	@echo "check-symbols: $$(wc -l < $(B)/exported-symbols.txt) symbols exported by $(SHARED):"
 	@tr '\n' ' ' < $(B)/exported-symbols.txt; echo
-	@bad=$$(grep -Ev '^(qrh_[A-Za-z0-9_]+|umat_|umat|qrhyper_umat_[A-Za-z0-9_]+)$$' $(B)/exported-symbols.txt); \
+	@bad=$$(grep -Ev '^(qrh_[A-Za-z0-9_]+|v?umat_|v?umat|qrhyper_umat_[A-Za-z0-9_]+)$$' $(B)/exported-symbols.txt); \
 	  if [ -n "$$bad" ]; then echo "check-symbols: not part of the public API:" $$bad; exit 1; fi
 	@data=$$(nm -D --defined-only $(SHARED) | awk '$$2 !~ /^[TW]$$/ {print $$NF}'); \
 	  if [ -n "$$data" ]; then echo "check-symbols: exported data symbols:" $$data; exit 1; fi
 	@# the exported functions are exactly those the user header declares
-	@grep -v '^static' include/qrhyper/qrhyper.h | sed -n 's/^[a-z].*[ *]\(qrh_[a-z0-9_]*\)(.*/\1/p; s/^void \(umat_\{0,1\}\)(.*/\1/p; s/^void \(qrhyper_umat_[a-z_]*\)(.*/\1/p' \
+	@grep -v '^static' include/qrhyper/qrhyper.h | sed -n 's/^[a-z].*[ *]\(qrh_[a-z0-9_]*\)(.*/\1/p; s/^void \(v\{0,1\}umat_\{0,1\}\)(.*/\1/p; s/^void \(qrhyper_umat_[a-z_]*\)(.*/\1/p' \
 	  | sort -u > $(B)/declared-symbols.txt
 	@if ! cmp -s $(B)/declared-symbols.txt $(B)/exported-symbols.txt; then \
 	  echo "check-symbols: exported (>) and declared in include/qrhyper/qrhyper.h (<) differ:"; \
 	  diff $(B)/declared-symbols.txt $(B)/exported-symbols.txt; exit 1; fi
-	@echo "check-symbols: ok ($$(grep -c '^qrh_' $(B)/exported-symbols.txt) qrh_* functions and the UMAT entry points, no data symbols; exactly the functions of include/qrhyper/qrhyper.h)"
+	@echo "check-symbols: ok ($$(grep -c '^qrh_' $(B)/exported-symbols.txt) qrh_* functions and the UMAT / VUMAT entry points, no data symbols; exactly the functions of include/qrhyper/qrhyper.h)"
 
 check-version: $(CLI)
 	@hdr=$$(sed -n 's/^#define QRH_VERSION_STRING "\(.*\)"/\1/p' include/qrhyper/qrhyper.h); \

@@ -49,6 +49,21 @@
  * a complex instance uses QRH_DECLARE_<ROUTE>_REAL / QRH_USE_<ROUTE>_REAL and wraps its
  * code in #ifndef QRH_CX; whatever needs the complex instance (complex-step checks, the
  * fitter's Jacobian) then returns QRH_ERR_UNSUPPORTED for it.
+ *
+ * Lane instance (optional; QR_SEPARABLE and QR_DIRECT only): the batched stress kernel of
+ * explicit codes (src/core/block.c, behind vumat_, qrh_eval_cauchy_soa and the stress-only
+ * qrh_eval_cauchy_many) evaluates one vector register of points at once, lane-parallel.
+ * A model takes part by declaring, in its QRH_FIRST_PASS block,
+ * QRH_DECLARE_<ROUTE>_LANES(fn) and
+ *   #define QRH_MODEL_LANES_<ROUTE> fn
+ * and by putting QRH_LANES(fn) into its descriptor; model_instance.c then compiles the same
+ * file once more per instruction set with QS a vector of doubles (SSE2 2, AVX2 4, AVX-512
+ * 8 lanes; qrh_v2d, qrh_v4d, qrh_v8d), one point per lane and the parameters broadcast. Such a file must also compile for a vector QS:
+ * initialize scalars with {0} (not 0), write `QS x = {0}; if (c) x = ...;` instead of
+ * `c ? expr : 0.0`, and use QRE(x) only on parameters (in a lane instance it reads lane 0,
+ * which is right only for values that are equal in every lane); QEXPM1_FAST, QABS, QPOW,
+ * QSINH, QCOSH and the helpers of qrh_kit_t.h do not exist there (a compile error). Lane
+ * instances are called for stress only (tangent = 0, Hr = NULL).
  */
 #ifndef QRHYPER_MODEL_H
 #define QRHYPER_MODEL_H
@@ -150,6 +165,42 @@ typedef int qrh_response_fn(const qrh_material *m, const double *p, const double
 typedef int qrh_response_cx_fn(const qrh_material *m, const qrh_cx *p, const qrh_cx F[9],
                                qrh_cx J, qrh_cx *W, qrh_cx tau[6], qrh_cx c[36]);
 
+/* ---- lane instances (GNU C vector extensions; see the header comment) ---- */
+/* One instance per instruction set, each on its native vector width: SSE2 2 doubles,
+ * AVX2 4, AVX-512 8 (qrh_v2d, qrh_v4d, qrh_v8d; QS in the lane passes). */
+enum { QRHI_ISA_SSE2 = 0, QRHI_ISA_AVX2 = 1, QRHI_ISA_AVX512 = 2, QRHI_NISA = 3 };
+#if defined(__GNUC__) || defined(__clang__)
+#define QRH_HAVE_LANES 1
+#define QRH_DECLARE_LANE_WIDTH(N)                                                           \
+  typedef double qrh_v##N##d __attribute__((vector_size(8 * N)));                          \
+  typedef long long qrh_v##N##i __attribute__((vector_size(8 * N))); /* masks */           \
+  typedef unsigned long long qrh_v##N##u __attribute__((vector_size(8 * N)));              \
+  typedef struct qrh_sep_terms_v##N {                                                       \
+    qrh_v##N##d W, df[3], d2f[3], dh[3], d2h[3];                                            \
+  } qrh_sep_terms_v##N;                                                                     \
+  typedef int qrh_separable_v##N##_fn(const qrh_material *m, const qrh_v##N##d *p,          \
+                                      const qrh_v##N##d e[3], const qrh_v##N##d g[3],       \
+                                      int tangent, qrh_sep_terms_v##N *t);                  \
+  typedef int qrh_qr_direct_v##N##_fn(const qrh_material *m, const qrh_v##N##d *p,          \
+                                      const qrh_v##N##d r[6], qrh_v##N##d *W,               \
+                                      qrh_v##N##d G[6], qrh_v##N##d Hr[36]);
+QRH_DECLARE_LANE_WIDTH(2)
+QRH_DECLARE_LANE_WIDTH(4)
+QRH_DECLARE_LANE_WIDTH(8)
+#else
+#define QRH_HAVE_LANES 0
+typedef void qrh_separable_v2_fn(void), qrh_separable_v4_fn(void), qrh_separable_v8_fn(void);
+typedef void qrh_qr_direct_v2_fn(void), qrh_qr_direct_v4_fn(void), qrh_qr_direct_v8_fn(void);
+#endif
+typedef struct qrhi_lane_fns {
+  qrh_separable_v2_fn *separable_sse2; /* QR_SEPARABLE models */
+  qrh_separable_v4_fn *separable_avx2;
+  qrh_separable_v8_fn *separable_avx512;
+  qrh_qr_direct_v2_fn *qr_direct_sse2; /* QR_DIRECT models */
+  qrh_qr_direct_v4_fn *qr_direct_avx2;
+  qrh_qr_direct_v8_fn *qr_direct_avx512;
+} qrhi_lane_fns;
+
 /* ---- the descriptor ---- */
 struct qrh_model_type {
   const char *name;            /* stable id: lower case, hyphenated ("qr-separable") */
@@ -166,6 +217,9 @@ struct qrh_model_type {
    * part (the core fills kappa, isotropic and closed_form). Without it the moduli are
    * read off the tangent at F = I. */
   void (*moduli)(const qrh_model_type *t, const double *p, qrh_moduli *out);
+  /* Optional: the lane instance (QRH_LANES(fn); NULL: the batched kernel loops over the
+   * scalar path for this model). */
+  const qrhi_lane_fns *lanes;
   int route; /* enum qrh_route: exactly one member of fn below is set */
   union {
     struct { qrh_qr_energy_fn *real; qrh_qr_energy_cx_fn *cx; } qr_energy;
@@ -216,6 +270,13 @@ static inline void qrhi_moduli_isotropic(qrh_moduli *o, double mu) {
 #define QRH_USE_INVARIANTS_REAL(f) .route = QRH_ROUTE_INVARIANTS, .fn.invariants = {f, NULL}
 #define QRH_USE_PRINCIPAL_REAL(f) .route = QRH_ROUTE_PRINCIPAL, .fn.principal = {f, NULL}
 #define QRH_USE_RESPONSE_REAL(f) .route = QRH_ROUTE_RESPONSE, .fn.response = {f, NULL}
+
+/* The lane instance of a QR_SEPARABLE or QR_DIRECT route function f (header comment):
+ * QRH_DECLARE_<ROUTE>_LANES(f) in the QRH_FIRST_PASS block, QRH_LANES(f) in the descriptor;
+ * the table f##_lanes is defined by src/core/model_instance.c after the lane passes. */
+#define QRH_DECLARE_SEPARABLE_LANES(f) static const qrhi_lane_fns f##_lanes
+#define QRH_DECLARE_QR_DIRECT_LANES(f) static const qrhi_lane_fns f##_lanes
+#define QRH_LANES(f) .lanes = &f##_lanes
 
 /* The registry (models/registry.c): every descriptor, NULL-terminated, in documentation
  * order. Descriptors are named qrhi_model_<name> (internal linkage in the shared

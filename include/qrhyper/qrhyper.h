@@ -18,8 +18,9 @@
  *             with engineering shears (2 d12, 2 d13, 2 d23), so entries are the tensor
  *             components c_ijkl (the *ELASTIC,TYPE=ANISO layout).
  *   threads   a set-up qrh_material is plain read-only data: any number of threads may
- *             evaluate it at once. The only process-wide state is the UMAT's report-once
- *             table (C11 atomics).
+ *             evaluate it at once. The only process-wide state is the user-material
+ *             adapters' decoded-material cache and report-once table (C11 atomics,
+ *             bounded, lock-free when the material is cached).
  * Conversions to other conventions (Fortran column-major, Abaqus NTENS = 4/3, the VUMAT
  * order, engineering shear, the corotational frame) live only in the interface adapters
  * (src/abaqus/).
@@ -269,9 +270,24 @@ int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double 
                     double ddsdde[36], qrh_error *err);
 /* n points through qrh_eval_cauchy: F n x 9, W n (may be NULL), sigma n x 6, ddsdde
  * n x 36 (NULL: stress only). Stops at the first error and returns it with *ifail = its
- * index (n when all succeeded); points before it are filled. */
+ * index (n when all succeeded); points before it are filled. Stress only (ddsdde NULL)
+ * goes through the batched kernel of qrh_eval_cauchy_soa: then every point is filled (a
+ * failing one with zeros) and the results agree with qrh_eval_cauchy to a few ulp. */
 int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *W,
                          double *sigma, double *ddsdde, int *ifail, qrh_error *err);
+
+/* Stress only, n points in structure-of-arrays layout (explicit codes): F_ij of point k at
+ * F[(3 i + j) ldf + k] (0-based i, j; ldf >= n), sigma component c (canonical order) at
+ * sigma[c lds + k] (lds >= n), W[k] the energy (may be NULL). Every point is independent:
+ * status[k] (may be NULL) gets its status; a failing point gets zero sigma and W, the others
+ * are unaffected. Returns QRH_OK when all succeeded, else the status (and message) of the
+ * first failing point. The QR-separable and QR-direct models (qr-separable*,
+ * qr-neo-hookean) are evaluated 8 points per SIMD block (AVX-512, AVX2 or SSE2, chosen at
+ * run time; the three give bit-identical results, identical across runs, threads and block
+ * sizes) and agree with qrh_eval_cauchy to a few ulp (the elementary functions differ);
+ * other models loop over qrh_eval_cauchy. No heap; reentrant. */
+int qrh_eval_cauchy_soa(const qrh_material *m, int n, const double *F, int ldf, double *W,
+                        double *sigma, int lds, int *status, qrh_error *err);
 
 /* n full records: F n x 9, out n records. Stops at the first error and returns it with
  * *ifail = its index (n when all succeeded). */
@@ -374,6 +390,32 @@ void umat_(QRH_UMAT_ARGS);
 void umat(QRH_UMAT_ARGS);
 void qrhyper_umat_nlgeom_(QRH_UMAT_ARGS);
 void qrhyper_umat_tl_(QRH_UMAT_ARGS);
+
+/* ================================================ Abaqus/Explicit user material (VUMAT) */
+/* The classic double-precision VUMAT argument list (every argument by reference; cmname
+ * CHARACTER*80 with its hidden length last). Arrays are (nblock, ncomp) column-major:
+ * symmetric tensors (11, 22, 33, 12, 23, 31) with tensor shears (ndir = 3, nshr = 3) or
+ * (11, 22, 33, 12) (ndir = 3, nshr = 1: plane strain, axisymmetric); defgrad (11, 22, 33,
+ * 12, 23, 31, 21, 32, 13) or (11, 22, 33, 12, 21). The same PROPS as the UMAT (the M and S
+ * digits of PROPS(3) do not matter here). Returns the corotational stress sigma(U) of
+ * U = stretchNew, enerInternNew = W(U) / (density det F_mid), F_mid = (defgradOld +
+ * defgradNew) / 2; in the packaging call (stepTime = totalTime = 0) stressOld +
+ * DDSDDE(F = I) : strainInc. The last state variable is 1 at a good point, 0 at a failing
+ * one (stressOld kept; *DEPVAR, DELETE=nstatev deletes it), reported once per material.
+ * README "Explicit dynamics". */
+#define QRH_VUMAT_ARGS                                                                      \
+  const int *nblock, const int *ndir, const int *nshr, const int *nstatev,                 \
+      const int *nfieldv, const int *nprops, const int *lanneal, const double *stepTime,   \
+      const double *totalTime, const double *dt, const char *cmname, const double *coordMp, \
+      const double *charLength, const double *props, const double *density,                \
+      const double *strainInc, const double *relSpinInc, const double *tempOld,            \
+      const double *stretchOld, const double *defgradOld, const double *fieldOld,          \
+      const double *stressOld, const double *stateOld, const double *enerInternOld,        \
+      const double *enerInelasOld, const double *tempNew, const double *stretchNew,        \
+      const double *defgradNew, const double *fieldNew, double *stressNew, double *stateNew, \
+      double *enerInternNew, double *enerInelasNew, size_t cmname_len
+void vumat_(QRH_VUMAT_ARGS);
+void vumat(QRH_VUMAT_ARGS);
 
 /* ========================================================= fitting [sections 6, 7, 8] */
 /* data     two-column CSV curves (header line; stretch or shear amount, nominal stress),

@@ -149,6 +149,20 @@ int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *
   if (ifail) *ifail = 0;
   if (n < 0 || (n > 0 && (!F || !sigma)))
     return qrhi_error_set(err, QRH_ERR_ARG, "qrh_eval_cauchy_many: bad arguments (n = %d)", n);
+  if (!ddsdde && n > 0) { /* stress only: the batched kernel (block.c) on the AoS arrays */
+    int st = check_material(m, err);
+    if (st != QRH_OK) return st;
+    const double *Fp[9];
+    double *sp[6];
+    for (int c = 0; c < 9; c++) Fp[c] = F + c;
+    for (int c = 0; c < 6; c++) sp[c] = sigma + c;
+    qrh_error e;
+    const int first = qrhi_stress_block(m, qrhi_lane_isa_best(), n, Fp, 9, sp, 6, W, NULL, &e);
+    if (ifail) *ifail = first;
+    if (first == n) return QRH_OK;
+    if (err) *err = e;
+    return e.code;
+  }
   for (int k = 0; k < n; k++) {
     int st = qrh_eval_cauchy(m, F + 9 * k, W ? W + k : NULL, sigma + 6 * k,
                              ddsdde ? ddsdde + 36 * k : NULL, err);

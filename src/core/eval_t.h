@@ -3,8 +3,7 @@
  * the global frame, the tangents. Included by eval.c for double and double _Complex;
  * p = the material's parameters (m->p, or complex parameters in the complex instance). */
 
-static const int QFN(vi)[6] = QRH_VOIGT_ROW_INIT;
-static const int QFN(vj)[6] = QRH_VOIGT_COL_INIT;
+#include "tau_t.h"
 
 void QFN(qrhi_mat3_mul)(const QS a[9], const QS b[9], QS c[9]) {
   for (int i = 0; i < 3; i++)
@@ -143,19 +142,6 @@ int QFN(qrhi_eval_qframe_generic)(const qrh_material *m, const QS *p, const QS r
 static inline int QFN(fail_zero)(QPOINT *out, int status) {
   memset(out, 0, sizeof *out);
   return status;
-}
-
-/* y = A X A^T for symmetric X (Voigt x[6], tensor components), by 3x3 products. */
-static void QFN(sym_rotate)(const QS A[9], const QS x[6], QS y[6]) {
-  const QS X[9] = {x[0], x[3], x[4], x[3], x[1], x[5], x[4], x[5], x[2]};
-  QS T[9];
-  QRH_UNROLL(3) for (int i = 0; i < 3; i++)
-    QRH_UNROLL(3) for (int j = 0; j < 3; j++)
-      T[3 * i + j] = A[3 * i] * X[j] + A[3 * i + 1] * X[3 + j] + A[3 * i + 2] * X[6 + j];
-  QRH_UNROLL(6) for (int I = 0; I < 6; I++) {
-    const int i = QFN(vi)[I], j = QFN(vj)[I];
-    y[I] = T[3 * i] * A[3 * j] + T[3 * i + 1] * A[3 * j + 1] + T[3 * i + 2] * A[3 * j + 2];
-  }
 }
 
 /* Steps 1-2 of the pipeline (qrhyper.h "evaluation"): F finite, Fm = A^T F A, Fm = Q R, Qg = A Q (the rotation from

@@ -77,6 +77,22 @@ void qrhi_plane_stress_condense(const double t[36], double out[36]);
 /* DDSDDE at F = I in the material frame (axes ignored; src/core/moduli.c). */
 int qrhi_identity_tangent(const qrh_material *m, double D[36], qrh_error *err);
 
+/* ---- the batched stress kernel (src/core/block.c; lane instances, qrhyper/model.h) ---- */
+/* Instruction sets (QRHI_ISA_*): supported by this CPU and build; the best supported (-1
+ * when the build has no vector extensions); the name ("AVX-512"). */
+int qrhi_lane_isa_supported(int isa);
+int qrhi_lane_isa_best(void);
+const char *qrhi_lane_isa_name(int isa);
+/* 1 when the model has a lane instance (the kernel is lane-parallel for it). */
+int qrhi_model_has_lanes(const qrh_model_type *t);
+/* Stress only for n points: F component c (row-major 3 i + j) of point k at
+ * F[c][k * fs], sigma component c (canonical Voigt) at sigma[c][k * ss], W[k] (may be
+ * NULL), status[k] (may be NULL) the point's status (a failing point gets zero sigma and
+ * W). isa: the lane instance to use (QRHI_ISA_*; unsupported or -1: the scalar path).
+ * Returns the index of the first failing point (n when none failed); its message in err. */
+int qrhi_stress_block(const qrh_material *m, int isa, int n, const double *const F[9], int fs,
+                      double *const sigma[6], int ss, double *W, int *status, qrh_error *err);
+
 /* ---- the complex-step instance (same templates, double _Complex) ---- */
 typedef struct qrhi_point_cx { /* mirror of qrh_point */
   qrh_cx J, lambda[3], gamma[3], energy;

@@ -24,19 +24,6 @@ static void QFN(upper_from_r)(const QS r[6], QS R3[9]) {
   R3[6] = 0;    R3[7] = 0;    R3[8] = r[2];
 }
 
-/* y = T x, T the linear map from a gradient G (r layout) to tau^ (Voigt) at fixed R:
- * tau^_ij = sum_{k >= j} G_ik R_jk (THEORY section 4); 10 nonzero coefficients. */
-static inline void QFN(tau_map)(const QS r[6], const QS *x, int stride, QS *y) {
-  const QS x0 = x[0], x1 = x[stride], x2 = x[2 * stride], x3 = x[3 * stride],
-           x4 = x[4 * stride], x5 = x[5 * stride];
-  y[0] = r[0] * x0 + r[3] * x3 + r[4] * x4;
-  y[stride] = r[1] * x1 + r[5] * x5;
-  y[2 * stride] = r[2] * x2;
-  y[3 * stride] = r[1] * x3 + r[5] * x4;
-  y[4 * stride] = r[2] * x4;
-  y[5 * stride] = r[2] * x5;
-}
-
 /* Jaumann tangent of Kirchhoff stress in the Q frame (THEORY section 5). Column m = (i, j)
  * of the unit engineering strain rate D^(m) has U = R' R^-1 = e_i (x) e_j, R' = e_i (x)
  * (row j of R), Gram spin = material spin - Z, Z = skew(U), and

@@ -1,0 +1,264 @@
+/* vumat.c - the Abaqus/Explicit VUMAT adapter (classic double-precision argument list,
+ * every argument by reference, cmname CHARACTER*80 with its hidden length last; arrays
+ * (nblock, ncomp) column-major). The contract is in qrhyper.h ("Abaqus / CalculiX user
+ * material") and README ("Explicit dynamics").
+ *
+ * This file only converts between the VUMAT layout and the canonical one (qrhyper.h):
+ *   symmetric tensors (11, 22, 33, 12, 23, 31), tensor shears (canonical 11 22 33 12 13 23);
+ *   ndir = 3, nshr = 1 (plane strain, axisymmetric): (11, 22, 33, 12), U13 = U23 = 0;
+ *   defgrad (11, 22, 33, 12, 23, 31, 21, 32, 13), or (11, 22, 33, 12, 21).
+ * Corotational stress: for these objective models sigma^ = R^T sigma(F) R = sigma(U), so
+ * the batched kernel (qrhi_stress_block, src/core/block.c) evaluates F = U = stretchNew
+ * directly, writing into stressNew. enerInternNew = W(U) / rho0, the stored energy per unit
+ * mass, with the reference density rho0 = density det((defgradOld + defgradNew) / 2)
+ * (Abaqus passes the current density of the midstep configuration, whose deformation
+ * gradient is that mean). Packaging call (stepTime = totalTime = 0): the small-strain
+ * elastic response stressNew = stressOld + D : strainInc, D = DDSDDE(F = I) of the cached
+ * material (engineering shears 2 strainInc(k, 4..6)), energy 0.
+ * A failing point (det U <= 0, NaN or Inf, energy undefined, overflow, a density that
+ * gives no positive finite rho0, a non-finite packaging response) keeps stressOld (0 where
+ * stressOld is not finite) and enerInternOld, and gets 0 in its last state variable, which
+ * is 1 at every good point: *DEPVAR, DELETE=nstatev deletes it. Its neighbours in the block
+ * are unaffected. The first failure of a material is reported once on stderr. Unsupported
+ * ndir/nshr, undecodable PROPS: every point of the block fails the same way. Nothing is
+ * written outside stressNew, stateNew, enerInternNew, enerInelasNew (enerInelasOld copied:
+ * no dissipation), each within its (nblock, ncomp) extent. No heap. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "abaqus.h"
+
+/* Points per call of the kernel: bounds the stack arrays (status, energies). */
+#define VUMAT_CHUNK 256
+
+typedef struct vumat_call {
+  int n, ndir, nshr, nstatev, nprops, ncomp;
+  int packaging;
+  const char *cmname;
+  size_t name_len;
+  const double *coord, *props, *density, *strainInc, *defgradOld, *stressOld, *stateOld;
+  const double *enerInternOld, *enerInelasOld, *stretchNew, *defgradNew;
+  double *stressNew, *stateNew, *enerInternNew, *enerInelasNew;
+} vumat_call;
+
+/* VUMAT column of canonical Voigt component c (11 22 33 12 13 23 -> 11 22 33 12 31 23). */
+static const int VCOL[6] = {0, 1, 2, 3, 5, 4};
+
+static double finite_or_zero(double x) { return isfinite(x) ? x : 0.0; }
+
+/* The failure response of point k: stressOld kept, energies kept, deletion flag 0. */
+static void fail_point(const vumat_call *v, int k) {
+  const size_t n = (size_t)v->n;
+  for (int c = 0; c < v->ncomp; c++)
+    v->stressNew[k + n * c] = finite_or_zero(v->stressOld ? v->stressOld[k + n * c] : 0.0);
+  v->enerInternNew[k] = finite_or_zero(v->enerInternOld ? v->enerInternOld[k] : 0.0);
+  if (v->enerInelasNew) v->enerInelasNew[k] = finite_or_zero(v->enerInelasOld ? v->enerInelasOld[k] : 0.0);
+  if (v->stateNew && v->nstatev > 0) {
+    for (int j = 0; j + 1 < v->nstatev; j++)
+      v->stateNew[k + n * j] = v->stateOld ? v->stateOld[k + n * j] : 0.0;
+    v->stateNew[k + n * (v->nstatev - 1)] = 0.0;
+  }
+}
+
+/* The state of a good point: stateOld copied, deletion flag 1; enerInelas copied. */
+static void good_point(const vumat_call *v, int k) {
+  const size_t n = (size_t)v->n;
+  if (v->enerInelasNew) v->enerInelasNew[k] = finite_or_zero(v->enerInelasOld ? v->enerInelasOld[k] : 0.0);
+  if (v->stateNew && v->nstatev > 0) {
+    for (int j = 0; j + 1 < v->nstatev; j++)
+      v->stateNew[k + n * j] = v->stateOld ? v->stateOld[k + n * j] : 0.0;
+    v->stateNew[k + n * (v->nstatev - 1)] = 1.0;
+  }
+}
+
+static void report(const vumat_call *v, int k, const char *reason) {
+  const size_t nl = qrhi_fortran_name_length(v->cmname, v->name_len);
+  if (!qrhi_report_first(v->cmname ? v->cmname : "", nl)) return;
+  char where[96] = "";
+  if (v->coord && k >= 0)
+    snprintf(where, sizeof where, " at (%g, %g, %g)", v->coord[k], v->coord[k + (size_t)v->n],
+             v->coord[k + 2 * (size_t)v->n]);
+  char flag[96];
+  if (v->nstatev > 0)
+    snprintf(flag, sizeof flag, "state variable %d set to 0 (element deletion with *DEPVAR, "
+             "DELETE=%d)", v->nstatev, v->nstatev);
+  else
+    snprintf(flag, sizeof flag, "no state variable to flag it (declare *DEPVAR, DELETE=1)");
+  fprintf(stderr,
+          "qrhyper VUMAT: material %.*s, block point %d of %d%s: %s; stress kept at stressOld, "
+          "%s (further failures of this material are not reported)\n",
+          (int)nl, v->cmname ? v->cmname : "", k + 1, v->n, where, reason, flag);
+}
+
+/* Every point of the block fails (unsupported layout, bad PROPS). */
+static void fail_block(const vumat_call *v, const char *reason) {
+  for (int k = 0; k < v->n; k++) fail_point(v, k);
+  report(v, 0, reason);
+}
+
+/* det of (A + B) / 2 for VUMAT defgrad layouts (k-th point). */
+static double det_mid(const vumat_call *v, int k) {
+  if (!v->defgradOld || !v->defgradNew) return 1.0;
+  const size_t n = (size_t)v->n;
+  double f[9]; /* row major */
+  static const int c3[9] = {0, 3, 8, 6, 1, 4, 5, 7, 2}; /* F_ij -> column of (11,22,33,12,23,31,21,32,13) */
+  static const int c1[9] = {0, 3, -1, 4, 1, -1, -1, -1, 2};  /* (11,22,33,12,21) */
+  for (int a = 0; a < 9; a++) {
+    const int c = v->nshr == 3 ? c3[a] : c1[a];
+    f[a] = c < 0 ? 0.0 : 0.5 * (v->defgradOld[k + n * c] + v->defgradNew[k + n * c]);
+  }
+  return f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) +
+         f[2] * (f[3] * f[7] - f[4] * f[6]);
+}
+
+/* Packaging call: stressNew = stressOld + D : strainInc (D with engineering-shear columns). */
+static void packaging(const vumat_call *v, const qrhi_props_entry *pe) {
+  const size_t n = (size_t)v->n;
+  int first_bad = -1;
+  for (int k = 0; k < v->n; k++) {
+    double s[6], z = 0;
+    for (int a = 0; a < v->ncomp; a++) {
+      const int I = VCOL[a]; /* VCOL is its own inverse: VUMAT column -> canonical too */
+      double x = v->stressOld[k + n * a];
+      for (int b = 0; b < v->ncomp; b++)
+        x += pe->D[6 * I + VCOL[b]] * (v->strainInc[k + n * b] * (b < 3 ? 1.0 : 2.0));
+      s[a] = x;
+      z += x * 0.0;
+    }
+    if (!pe->D_ok || !isfinite(z)) {
+      fail_point(v, k);
+      if (first_bad < 0) first_bad = k;
+      continue;
+    }
+    for (int a = 0; a < v->ncomp; a++) v->stressNew[k + n * a] = s[a];
+    v->enerInternNew[k] = 0.0; /* W(I) = 0 */
+    good_point(v, k);
+  }
+  if (first_bad >= 0)
+    report(v, first_bad, "the packaging call's elastic response stressOld + D : strainInc is "
+                         "not finite");
+}
+
+static void run(const vumat_call *v) {
+  const size_t n = (size_t)v->n;
+  qrhi_props_entry scratch;
+  qrh_error e;
+  const qrhi_props_entry *pe = qrhi_props_lookup(v->props, v->nprops, &scratch, &e);
+  if (!pe) {
+    fail_block(v, e.msg);
+    return;
+  }
+  if (v->packaging) {
+    packaging(v, pe);
+    return;
+  }
+  static const double zeros[VUMAT_CHUNK] = {0};
+  double discard[2][VUMAT_CHUNK], w[VUMAT_CHUNK];
+  int st[VUMAT_CHUNK];
+  const int isa = qrhi_lane_isa_best();
+  int reported = 0;
+  for (int k0 = 0; k0 < v->n; k0 += VUMAT_CHUNK) {
+    const int nc = v->n - k0 < VUMAT_CHUNK ? v->n - k0 : VUMAT_CHUNK;
+    /* F = U (row major F_ij -> stretch column): 11 12 13 / 21 22 23 / 31 32 33 */
+    const double *U = v->stretchNew + k0;
+    const double *F[9];
+    double *S[6];
+    if (v->nshr == 3) {
+      const double *c[6] = {U, U + n, U + 2 * n, U + 3 * n, U + 4 * n, U + 5 * n};
+      F[0] = c[0], F[1] = c[3], F[2] = c[5];
+      F[3] = c[3], F[4] = c[1], F[5] = c[4];
+      F[6] = c[5], F[7] = c[4], F[8] = c[2];
+      for (int a = 0; a < 6; a++) S[a] = v->stressNew + k0 + n * (size_t)VCOL[a];
+    } else { /* plane strain / axisymmetric: U13 = U23 = 0; sigma13, sigma23 discarded */
+      F[0] = U, F[1] = U + 3 * n, F[2] = zeros;
+      F[3] = U + 3 * n, F[4] = U + n, F[5] = zeros;
+      F[6] = zeros, F[7] = zeros, F[8] = U + 2 * n;
+      for (int a = 0; a < 4; a++) S[a] = v->stressNew + k0 + n * (size_t)a;
+      S[4] = discard[0], S[5] = discard[1];
+    }
+    qrh_error ek;
+    const int first = qrhi_stress_block(&pe->m, isa, nc, F, 1, S, 1, w, st, &ek);
+    for (int j = 0; j < nc; j++) {
+      const int k = k0 + j;
+      const char *why = NULL;
+      char buf[QRH_MSG_LEN + 96];
+      if (st[j] != QRH_OK) {
+        why = j == first ? ek.msg : "evaluation failed";
+      } else {
+        const double rho0 = v->density[k] * det_mid(v, k), en = w[j] / rho0;
+        if (!(rho0 > 0) || !isfinite(rho0) || !isfinite(en)) {
+          snprintf(buf, sizeof buf,
+                   "density = %g with det((defgradOld + defgradNew)/2) = %g gives no positive "
+                   "finite reference density (energy per unit mass undefined)",
+                   v->density[k], det_mid(v, k));
+          why = buf;
+        } else {
+          v->enerInternNew[k] = en;
+          good_point(v, k);
+        }
+      }
+      if (why) {
+        fail_point(v, k);
+        if (!reported) report(v, k, why), reported = 1;
+      }
+    }
+  }
+}
+
+static void entry(QRH_VUMAT_ARGS) {
+  (void)nfieldv, (void)lanneal, (void)dt, (void)charLength, (void)relSpinInc, (void)tempOld;
+  (void)stretchOld, (void)fieldOld, (void)tempNew, (void)fieldNew;
+  vumat_call v = {
+      .n = nblock ? *nblock : 0, .ndir = ndir ? *ndir : -1, .nshr = nshr ? *nshr : -1,
+      .nstatev = nstatev && *nstatev > 0 ? *nstatev : 0, .nprops = nprops ? *nprops : 0,
+      .cmname = cmname, .name_len = cmname_len, .coord = coordMp, .props = props,
+      .density = density, .strainInc = strainInc, .defgradOld = defgradOld,
+      .stressOld = stressOld, .stateOld = stateOld, .enerInternOld = enerInternOld,
+      .enerInelasOld = enerInelasOld, .stretchNew = stretchNew, .defgradNew = defgradNew,
+      .stressNew = stressNew, .stateNew = stateNew, .enerInternNew = enerInternNew,
+      .enerInelasNew = enerInelasNew,
+  };
+  if (v.n <= 0) return;
+  if (!stressNew || !enerInternNew || !stressOld || (v.nstatev > 0 && !stateNew)) {
+    vumat_call r = v; /* nothing can be written safely */
+    report(&r, -1, "NULL output array (stressNew, enerInternNew, stateNew) or stressOld");
+    return;
+  }
+  const int ok_layout = v.ndir == 3 && (v.nshr == 3 || v.nshr == 1);
+  v.ncomp = ok_layout ? v.ndir + v.nshr : 0;
+  if (!ok_layout) {
+    /* stressNew has ndir + nshr columns: copy what is safely inside them */
+    const int nc = v.ndir + v.nshr;
+    v.ncomp = v.ndir >= 0 && v.nshr >= 0 && nc <= 6 ? nc : 0;
+    char why[128];
+    snprintf(why, sizeof why,
+             "ndir = %d, nshr = %d is not supported (3/3 three-dimensional, 3/1 plane strain or "
+             "axisymmetric)", v.ndir, v.nshr);
+    fail_block(&v, why);
+    return;
+  }
+  if (!props || !density || !strainInc || !stretchNew) {
+    fail_block(&v, "NULL input array (props, density, strainInc, stretchNew)");
+    return;
+  }
+  v.packaging = stepTime && totalTime && *stepTime == 0.0 && *totalTime == 0.0;
+  run(&v);
+}
+
+#define QRH_VUMAT_PASS                                                                    \
+  nblock, ndir, nshr, nstatev, nfieldv, nprops, lanneal, stepTime, totalTime, dt, cmname, \
+      coordMp, charLength, props, density, strainInc, relSpinInc, tempOld, stretchOld,    \
+      defgradOld, fieldOld, stressOld, stateOld, enerInternOld, enerInelasOld, tempNew,   \
+      stretchNew, defgradNew, fieldNew, stressNew, stateNew, enerInternNew, enerInelasNew, \
+      cmname_len
+
+/* Weak, like umat_: a user's own VUMAT (e.g. a shim calling another material first)
+ * overrides them. */
+#if defined(__GNUC__)
+#define QRH_WEAK_V __attribute__((weak))
+#else
+#define QRH_WEAK_V
+#endif
+QRH_WEAK_V void vumat_(QRH_VUMAT_ARGS) { entry(QRH_VUMAT_PASS); }
+QRH_WEAK_V void vumat(QRH_VUMAT_ARGS) { entry(QRH_VUMAT_PASS); }

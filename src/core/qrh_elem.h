@@ -1,0 +1,54 @@
+/* qrh_elem.h - the library's own log, log1p, cbrt (double), the scalar instance of
+ * qrh_elem_t.h. The double pipeline uses them (qrh_scalar.h: QLOG, QLOG1P, QCBRT) so that
+ * the batched stress kernel, whose lanes run the same kernels (qrh_lanes_t.h), returns
+ * exactly the scalar path's numbers; libm's log1p is more accurate by about one ulp, but
+ * it cannot be vectorized, and matching it to the last bit in lanes would need its tables.
+ * Measured against long double in tests/test_core_lanes.c: log < 1 ulp, log1p < 1.3 ulp,
+ * cbrt < 1 ulp. Arguments outside the fast range take libm (NaN, Inf, zero, negative,
+ * subnormal), so the callers' guards see libm's results there. */
+#ifndef QRH_ELEM_H
+#define QRH_ELEM_H
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+static inline int64_t qrhi_elem_bits(double x) {
+  int64_t i;
+  memcpy(&i, &x, sizeof i);
+  return i;
+}
+static inline double qrhi_elem_real(int64_t i) {
+  double x;
+  memcpy(&x, &i, sizeof x);
+  return x;
+}
+#define QE_T double
+#define QE_I int64_t
+#define QE_U uint64_t
+#define QE_BITS(x) qrhi_elem_bits(x)
+#define QE_REAL(i) qrhi_elem_real(i)
+#define QE_FN(name) name##_d
+#include "qrh_elem_t.h"
+#undef QE_T
+#undef QE_I
+#undef QE_U
+#undef QE_BITS
+#undef QE_REAL
+#undef QE_FN
+
+static inline double qrhi_elem_log(double x) {
+  return x >= DBL_MIN && x <= DBL_MAX ? qrhi_log_core_d(x) : log(x);
+}
+
+static inline double qrhi_elem_log1p(double x) {
+  if (x >= QRHI_LOG1P_NEAR_LO && x < QRHI_LOG1P_NEAR_HI) return qrhi_log1p_near_d(x);
+  return x > -1.0 && x < 1e300 ? qrhi_log1p_far_d(x) : log1p(x);
+}
+
+static inline double qrhi_elem_cbrt(double x) {
+  return x >= DBL_MIN && x <= DBL_MAX ? qrhi_cbrt_core_d(x) : cbrt(x);
+}
+
+#endif
