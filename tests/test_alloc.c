@@ -180,8 +180,9 @@ static void test_eval_allocates_nothing(void **state) {
   assert_int_equal(total_free, 0);
 }
 
-#ifdef QRH_UMAT_H
-/* umat_ (NLGEOM with NTENS 6, 4 and plane stress 3; total Lagrangian; failure path). */
+/* umat_ (NLGEOM with NTENS 6, 4 and plane stress 3; total Lagrangian; failure path).
+ * (Was compiled only under a QRH_UMAT_H guard that the one-header layout of 0.3.0 no
+ * longer defines: the test had silently stopped running.) */
 static void umat_call(const double *props, int nprops, int ndi, int nshr, const char *name,
                       const double F[9], double *pnewdt) {
   double stress[6] = {0}, statev[2] = {0}, ddsdde[36], sse = 0, spd = 0, scd = 0, rpl = 0;
@@ -234,15 +235,79 @@ static void test_umat_allocates_nothing(void **state) {
   assert_int_equal(n_alloc, 0);
   assert_int_equal(n_free, 0);
 }
-#endif
+
+/* vumat_ (blocks of 1, 7 and 136; packaging call; a failing point; bad PROPS) and the
+ * batched kernel's C entries (qrh_eval_cauchy_soa, stress-only qrh_eval_cauchy_many). */
+enum { VB = 136 };
+static double vU[6 * VB], vF[9 * VB], vS0[6 * VB], vS[6 * VB], vst0[2 * VB], vst[2 * VB];
+static double vrho[VB], vz[9 * VB], ve0[VB], ve[VB], vi[VB];
+static void vumat_call(const double *props, int nprops, int nblock, int packaging, const char *name) {
+  const int ndir = 3, nshr = 3, nstatev = 2, nfieldv = 0, lanneal = 0;
+  const double t = packaging ? 0.0 : 1e-3, dt = 1e-5;
+  char cm[80];
+  memset(cm, ' ', sizeof cm);
+  memcpy(cm, name, strlen(name));
+  vumat_(&nblock, &ndir, &nshr, &nstatev, &nfieldv, &nprops, &lanneal, &t, &t, &dt, cm, vz, vz,
+         props, vrho, vz, vz, vz, vU, vF, vz, vS0, vst0, ve0, ve0, vz, vU, vF, vz, vS, vst, ve, vi,
+         sizeof cm);
+}
+
+static void test_vumat_allocates_nothing(void **state) {
+  (void)state;
+  install_counter();
+  qrh_material m;
+  assert_int_equal(qrh_material_init(&m, "qr-separable", "II.9", (double[]){1.5, -18, 1, 5, 50}, 5, NULL), QRH_OK);
+  double props[16], bad[16];
+  int nprops = 0;
+  assert_int_equal(qrh_umat_props_encode(&m, QRH_UMAT_AUTO, props, 16, &nprops, NULL), QRH_OK);
+  memcpy(bad, props, sizeof bad);
+  bad[3] = -1.0; /* mu < 0 */
+  for (int k = 0; k < VB; k++) { /* U = diag(1.1, 0.95, 0.97) + a small shear; F = U */
+    const double U[6] = {1.1 + 1e-3 * k, 0.95, 0.97, 0.02, -0.01, 0.03};
+    for (int c = 0; c < 6; c++) vU[c * VB + k] = U[c];
+    const double Fv[9] = {U[0], U[1], U[2], U[3], U[4], U[5], U[3], U[4], U[5]};
+    for (int c = 0; c < 9; c++) vF[c * VB + k] = Fv[c];
+    vrho[k] = 1e-3;
+  }
+  vU[2 * VB + 5] = -0.5; /* one failing point (det U < 0) */
+  double Fa[VB][9], Sa[VB][6], Wa[VB], Fs[9 * VB], Ss[6 * VB];
+  int st[VB], ifail;
+  for (int k = 0; k < VB; k++) {
+    const double f[9] = {1.1, 0.02, 0.03, 0.01, 0.95 + 1e-3 * k, -0.01, 0.0, 0.02, 0.97};
+    memcpy(Fa[k], f, sizeof f);
+    for (int c = 0; c < 9; c++) Fs[c * VB + k] = f[c];
+  }
+  vumat_call(props, nprops, VB, 0, "QRH_VALLOC"); /* warm-up: cache, report */
+  vumat_call(bad, nprops, 7, 0, "QRH_VALLOC_BAD");
+  (void)qrh_eval_cauchy_soa(&m, VB, Fs, VB, Wa, Ss, VB, st, NULL);
+  long calls = 0;
+  start();
+  for (int rep = 0; rep < 4; rep++) {
+    vumat_call(props, nprops, 1, 0, "QRH_VALLOC");
+    vumat_call(props, nprops, 7, 0, "QRH_VALLOC");
+    vumat_call(props, nprops, VB, 0, "QRH_VALLOC");
+    vumat_call(props, nprops, VB, 1, "QRH_VALLOC");
+    vumat_call(bad, nprops, 7, 0, "QRH_VALLOC_BAD");
+    calls += 1 + 7 + 2 * VB + 7;
+    if (qrh_eval_cauchy_soa(&m, VB, Fs, VB, Wa, Ss, VB, st, NULL) != QRH_OK) calls = -1000000;
+    if (qrh_eval_cauchy_many(&m, VB, &Fa[0][0], Wa, &Sa[0][0], NULL, &ifail, NULL) != QRH_OK) calls = -1000000;
+    calls += 2 * VB;
+  }
+  stop();
+  printf("vumat_ / qrh_eval_cauchy_soa / stress-only qrh_eval_cauchy_many points: %ld, "
+         "allocations %ld, frees %ld\n", calls, (long)n_alloc, (long)n_free);
+  assert_true(calls > 0);
+  assert_true(vst[1 * VB + 0] == 1.0); /* a good point's deletion flag (checked after the loop) */
+  assert_int_equal(n_alloc, 0);
+  assert_int_equal(n_free, 0);
+}
 
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_counter_sees_allocations),
       cmocka_unit_test(test_eval_allocates_nothing),
-#ifdef QRH_UMAT_H
       cmocka_unit_test(test_umat_allocates_nothing),
-#endif
+      cmocka_unit_test(test_vumat_allocates_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

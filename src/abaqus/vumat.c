@@ -75,10 +75,13 @@ static void good_point(const vumat_call *v, int k) {
 static void report(const vumat_call *v, int k, const char *reason) {
   const size_t nl = qrhi_fortran_name_length(v->cmname, v->name_len);
   if (!qrhi_report_first(v->cmname ? v->cmname : "", nl)) return;
+  /* coordMp(nblock, *): 3 coordinates in 3-D, the first 2 are all a 2-D element may have */
   char where[96] = "";
-  if (v->coord && k >= 0)
+  if (v->coord && k >= 0 && v->ncomp == 6)
     snprintf(where, sizeof where, " at (%g, %g, %g)", v->coord[k], v->coord[k + (size_t)v->n],
              v->coord[k + 2 * (size_t)v->n]);
+  else if (v->coord && k >= 0 && v->ncomp == 4)
+    snprintf(where, sizeof where, " at (%g, %g)", v->coord[k], v->coord[k + (size_t)v->n]);
   char flag[96];
   if (v->nstatev > 0)
     snprintf(flag, sizeof flag, "state variable %d set to 0 (element deletion with *DEPVAR, "
@@ -184,7 +187,8 @@ static void run(const vumat_call *v) {
       const char *why = NULL;
       char buf[QRH_MSG_LEN + 96];
       if (st[j] != QRH_OK) {
-        why = j == first ? ek.msg : "evaluation failed";
+        snprintf(buf, sizeof buf, "at F = U = stretchNew: %s", j == first ? ek.msg : "evaluation failed");
+        why = buf;
       } else {
         const double rho0 = v->density[k] * det_mid(v, k), en = w[j] / rho0;
         if (!(rho0 > 0) || !isfinite(rho0) || !isfinite(en)) {
@@ -231,6 +235,7 @@ static void entry(QRH_VUMAT_ARGS) {
     /* stressNew has ndir + nshr columns: copy what is safely inside them */
     const int nc = v.ndir + v.nshr;
     v.ncomp = v.ndir >= 0 && v.nshr >= 0 && nc <= 6 ? nc : 0;
+    v.coord = NULL; /* its extent is unknown for this layout */
     char why[128];
     snprintf(why, sizeof why,
              "ndir = %d, nshr = %d is not supported (3/3 three-dimensional, 3/1 plane strain or "

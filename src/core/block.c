@@ -163,6 +163,29 @@ int qrhi_stress_block(const qrh_material *m, int isa, int n, const double *const
   return first;
 }
 
+int qrhi_lane_elem(int isa, int which, int n, const double *x, double *y) {
+  if (!qrhi_lane_isa_supported(isa)) return -1;
+#if QRH_HAVE_LANES
+  static const int width[QRHI_NISA] = {2, 4, 8};
+  for (int k = 0; k < n; k += width[isa]) {
+    double xb[8], yb[8];
+    const int m = n - k < width[isa] ? n - k : width[isa];
+    for (int j = 0; j < width[isa]; j++) xb[j] = j < m ? x[k + j] : 1.0;
+#if defined(__x86_64__) || defined(__i386__)
+    if (isa == QRHI_ISA_AVX512) lane_elem_avx512(which, xb, yb);
+    else if (isa == QRHI_ISA_AVX2) lane_elem_avx2(which, xb, yb);
+    else
+#endif
+      lane_elem_sse2(which, xb, yb);
+    for (int j = 0; j < m; j++) y[k + j] = yb[j];
+  }
+  return 0;
+#else
+  (void)which, (void)n, (void)x, (void)y;
+  return -1;
+#endif
+}
+
 int qrh_eval_cauchy_soa(const qrh_material *m, int n, const double *F, int ldf, double *W,
                         double *sigma, int lds, int *status, qrh_error *err) {
   if (!m || !m->type)

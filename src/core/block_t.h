@@ -206,3 +206,18 @@ static int QFN(qrhi_stress_lanes)(const qrh_material *m, int n, const double *co
   }
   return nredo;
 }
+
+/* Test hook (qrhi_lane_elem, block.c): the lane elementary functions on QRH_LANE_N values
+ * (which: 0 log, 1 log1p, 2 cbrt, 3 exp, 4 expm1). */
+static void QFN(lane_elem)(int which, const double *x, double *y) {
+  QS v, r;
+  memcpy(&v, x, sizeof v);
+  switch (which) {
+  case 0: r = QLOG(v); break;
+  case 1: r = QLOG1P(v); break;
+  case 2: r = QCBRT(v); break;
+  case 3: r = QEXP(v); break;
+  default: r = QEXPM1(v); break;
+  }
+  memcpy(y, &r, sizeof r);
+}

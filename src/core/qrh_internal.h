@@ -93,6 +93,10 @@ int qrhi_model_has_lanes(const qrh_model_type *t);
 int qrhi_stress_block(const qrh_material *m, int isa, int n, const double *const F[9], int fs,
                       double *const sigma[6], int ss, double *W, int *status, qrh_error *err);
 
+/* Test hook: y[k] = f(x[k]) through the lane instance isa (which: 0 log, 1 log1p, 2 cbrt,
+ * 3 exp, 4 expm1); -1 when isa is not supported. */
+int qrhi_lane_elem(int isa, int which, int n, const double *x, double *y);
+
 /* ---- the complex-step instance (same templates, double _Complex) ---- */
 typedef struct qrhi_point_cx { /* mirror of qrh_point */
   qrh_cx J, lambda[3], gamma[3], energy;

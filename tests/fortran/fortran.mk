@@ -1,6 +1,7 @@
 # tests/fortran/fortran.mk - gfortran programs call the UMAT exactly as Abaqus does and
 # compare with the C API (ref.c): umat_caller (libqrhyper.a's umat_), umat_caller_shim
-# (the Abaqus shim qrhyper_abaqus.f overriding the weak umat_, linked with libqrhyper.so).
+# (the Abaqus shim qrhyper_abaqus.f overriding the weak umat_, linked with libqrhyper.so),
+# vumat_caller (vumat as Abaqus/Explicit calls it, linked with libqrhyper.so).
 # Run by `make check` (check-fortran).
 DEB_PACKAGES += gfortran
 CHECK_TARGETS += check-fortran
@@ -20,7 +21,13 @@ $(B)/tests/fortran/umat_caller_shim: tests/fortran/umat_caller.F90 tests/fortran
 	$(QRH_FC) $(QRH_FFLAGS) -DQRH_SHIM -o $@ $< tests/fortran/qrhyper_abaqus.f \
 	  $(B)/tests/fortran/ref.o -L$(B) -Wl,-rpath,$(abspath $(B)) -lqrhyper $(LDLIBS)
 
+$(B)/tests/fortran/vumat_caller: tests/fortran/vumat_caller.F90 $(B)/tests/fortran/ref.o $(SHARED)
+	$(QRH_FC) $(QRH_FFLAGS) -o $@ $< $(B)/tests/fortran/ref.o -L$(B) -Wl,-rpath,$(abspath $(B)) \
+	  -lqrhyper $(LDLIBS)
+
 .PHONY: check-fortran
-check-fortran: $(B)/tests/fortran/umat_caller $(B)/tests/fortran/umat_caller_shim
+check-fortran: $(B)/tests/fortran/umat_caller $(B)/tests/fortran/umat_caller_shim \
+    $(B)/tests/fortran/vumat_caller
 	@echo "== $(B)/tests/fortran/umat_caller"; $(B)/tests/fortran/umat_caller
 	@echo "== $(B)/tests/fortran/umat_caller_shim"; $(B)/tests/fortran/umat_caller_shim
+	@echo "== $(B)/tests/fortran/vumat_caller"; $(B)/tests/fortran/vumat_caller

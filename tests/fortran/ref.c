@@ -40,3 +40,23 @@ int ref_eval(int model, const double *params, int np, int case_code, int tl, con
   *sse = pt.energy;
   return 0;
 }
+
+/* The VUMAT's reference (tests/fortran/vumat_caller.F90): sigma(F) (canonical order) and
+ * W at F (column-major 3x3) through qrh_eval_cauchy, and the small-strain matrix D
+ * (canonical, row major, engineering-shear columns) from the closed-form moduli. */
+int ref_cauchy(int model, const double *params, int np, const double *fcol, double *sigma,
+               double *w, double *D) {
+  qrh_material m;
+  int st = qrh_material_setup(&m, qrh_model_by_id(model), NULL, params, np, NULL);
+  if (st) return st;
+  double F[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) F[3 * i + j] = fcol[i + 3 * j];
+  st = qrh_eval_cauchy(&m, F, w, sigma, NULL, NULL);
+  if (st) return st;
+  qrh_moduli mod;
+  st = qrh_material_moduli(&m, QRH_MODULI_AUTO, &mod, NULL);
+  if (st) return st;
+  qrh_moduli_matrix(&mod, D);
+  return 0;
+}

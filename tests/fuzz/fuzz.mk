@@ -1,4 +1,4 @@
-# fuzz.mk - libFuzzer targets under ASan + UBSan (issue 7).
+# fuzz.mk - libFuzzer targets under ASan + UBSan (issue 7; fuzz_vumat: issue 14).
 #   make fuzz [FUZZ_SECONDS=60]   fuzz each target for FUZZ_SECONDS (default 60 s), starting
 #                                 from the seed corpus tests/fuzz/corpus-NAME/ (new inputs go
 #                                 to $(B)/fuzz/corpus-NAME/); stats in $(B)/fuzz/NAME.log
@@ -11,7 +11,7 @@
 FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_DIR     := $(B)/fuzz
-FUZZ_NAMES   := umat eval csv cli
+FUZZ_NAMES   := umat eval csv cli vumat
 FUZZ_SANF    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS  := -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Wall -Wextra \
                 -Iinclude -Isrc/core -Isrc -Imodels -Isrc/cli $(FUZZ_SANF)

@@ -6,7 +6,8 @@
  *   - on failure: PNEWDT <= QRH_UMAT_PNEWDT_CUT and DDSDDE finite (reference tangent or
  *     the unit matrix) for a supported NTENS.
  * Half of the inputs get a structured PROPS head (a registered model id, a valid case
- * code, an option code) so the fuzzer reaches the evaluation, the rest are raw. */
+ * code, an option code, the stress-only digit included) so the fuzzer reaches the
+ * evaluation, the rest are raw. */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -49,7 +50,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (structured) {
     props[0] = qrh_model_id(t);
     props[1] = (opt & 0x40) ? 0 : c->code;
-    props[2] = (opt & 3) % 3 + 10 * axes + 100 * ((opt >> 4) % 3);
+    props[2] = (opt & 3) % 3 + 10 * axes + 100 * ((opt >> 4) % 3) + 1000 * ((opt >> 7) & 1);
     k0 = 3;
     if (axes)
       for (int k = 0; k < 6 && k0 < nprops; k++) props[k0++] = fuzz_double(&in, k == 0 || k == 4 ? 1.0 : 0.0);

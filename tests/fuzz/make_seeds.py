@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""make_seeds.py - writes the seed corpora tests/fuzz/corpus-{umat,eval,csv,cli}/ (run once;
-the seeds are kept in the repository). Byte layouts follow the readers in fuzz_*.c."""
+"""make_seeds.py - writes the seed corpora tests/fuzz/corpus-{umat,eval,csv,cli,vumat}/ (run
+once; the seeds are kept in the repository). Byte layouts follow the readers in fuzz_*.c."""
 import os, struct
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -81,3 +81,58 @@ cli = [
 ]
 for k, args in enumerate(cli):
     out("cli", k, b"\0".join(a.encode() for a in args))
+
+# vumat: b0 (nblock), b1 (ndir/nshr, name), b2 (nprops), flags, model idx, case idx, opt,
+# [axes], params, then per point: [density], enerInternOld, enerInelasOld, per symmetric
+# component U (small when flags & 4), stressOld, strainInc (small), per defgrad component
+# F new (small) [and F old unless flags & 32], state variables
+def dflt():  # fuzz_double tag 2 with offset 0: the default value
+    return bytes([2]) + small(0.0, 0.5)
+
+def raw(x):
+    return bytes([0]) + struct.pack("<d", x)
+
+def vumat_seed(nb_byte, b1, flags, model, kase, opt, npar, nsym, ndef, nstate, n, U=None,
+               bad=None):
+    data = bytes([nb_byte, b1, 40, flags, model, kase, opt])
+    data += b"".join(dflt() for _ in range(npar))
+    for k in range(n):
+        if flags & 8:
+            data += dflt()
+        data += dflt() + dflt()
+        for q in range(nsym):
+            u = (U[q] if U else 0.0) + 0.01 * ((k * 7 + q) % 5 - 2)
+            if flags & 4:
+                data += small(u, 0.5)
+            else:
+                data += raw(float("nan") if bad == (k, q) else (1.0 if q < 3 else 0.0) + u)
+            data += dflt()
+            data += small(1e-4 * ((k + q) % 3 - 1), 1e-3) if flags & 4 else dflt()
+        for q in range(ndef):
+            data += small(0.01 * ((k + 2 * q) % 5 - 2), 0.5) if flags & 4 else dflt()
+            if not flags & 32:
+                data += dflt()
+        data += b"".join(dflt() for _ in range(nstate))
+    return data
+
+k = 0
+# model idx 11 qr-separable, 9 qr-neo-hookean, 3 ogden-1, 0 neo-hookean
+for model, npar in ((11, 5), (9, 2), (3, 3), (0, 2)):
+    for nshr_bit, nsym, ndef in ((0, 6, 9), (1, 4, 5)):
+        # nblock 7 (b0 6), exact NPROPS (flags 1|2), small values (4), F old = F new (32),
+        # nstatev 1 (flags >> 4 = 1 -> 16)
+        flags = 1 | 2 | 4 | 16 | 32
+        out("vumat", k, vumat_seed(6, nshr_bit, flags, model, 24, 0, npar, nsym, ndef, 1, 7,
+                                   U=[0.05, -0.03, 0.02, 0.04, 0.01, -0.02]))
+        k += 1
+        # the packaging call (stepTime = totalTime = 0)
+        out("vumat", k, vumat_seed(6, nshr_bit, flags | 64 | 128, model, 3, 0, npar, nsym, ndef,
+                                   1, 7))
+        k += 1
+# a NaN stretch in one point of a block of 3 (raw doubles), 2 state variables
+out("vumat", k, vumat_seed(2, 0, 1 | 2 | 32 | 32, 11, 0, 0, 5, 6, 9, 2, 3, bad=(1, 2))); k += 1
+# nblock 136 (0x80 | 136)
+out("vumat", k, vumat_seed(0x80 | 136, 0, 1 | 2 | 4 | 16 | 32, 11, 5, 1, 5, 6, 9, 1, 136)); k += 1
+# unsupported layouts, raw PROPS
+out("vumat", k, bytes([3, 0x80 | 7, 6, 16]) + b"\x01" * 40); k += 1
+out("vumat", k, bytes([0x80 | 149, 0x80 | 21, 47, 0]) + b"\xff" * 64); k += 1
