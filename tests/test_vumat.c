@@ -16,7 +16,10 @@
  *   - unsupported ndir/nshr, invalid PROPS, nstatev = 0, NULL outputs;
  *   - guard cells around every array (nothing written outside stressNew, stateNew,
  *     enerInternNew, enerInelasNew; inputs unchanged);
- *   - 4 threads bit-identical to the serial run. */
+ *   - 4 threads bit-identical to the serial run;
+ *   - the Abaqus/Explicit block of `qrhyper props --explicit --for abaqus` read back the way
+ *     Abaqus reads it (*DENSITY, *DEPVAR, DELETE=1, *USER MATERIAL values 8 per line) and
+ *     used as the VUMAT's PROPS: the same stress as the C API material. */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -497,8 +500,67 @@ static void test_threads(void **state) {
   assert_int_equal(differ, 0);
 }
 
+/* The CLI's Abaqus/Explicit block, parsed as Abaqus reads the cards. */
+static void test_cli_explicit_block(void **state) {
+  (void)state;
+  const char *cli = getenv("QRH_CLI");
+  char cmd[512];
+  snprintf(cmd, sizeof cmd,
+           "%s props --model qr-separable --params 1.5,-18.1,1.11,22.2,75 --explicit --for abaqus "
+           "--name CORTEX --density 1.04e-9", cli && *cli ? cli : "build/qrhyper");
+  FILE *f = popen(cmd, "r");
+  assert_non_null(f);
+  char line[512];
+  double props[48], density = 0;
+  int nprops = -1, got = 0, depvar = 0, delete_var = 0, in_um = 0, in_den = 0, in_dep = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (strncmp(line, "**", 2) == 0) continue;
+    if (in_den) { density = strtod(line, NULL), in_den = 0; continue; }
+    if (in_dep) { depvar = atoi(line), in_dep = 0; continue; }
+    if (strncmp(line, "*DENSITY", 8) == 0) { in_den = 1; continue; }
+    if (sscanf(line, "*DEPVAR, DELETE=%d", &delete_var) == 1) { in_dep = 1; continue; }
+    if (sscanf(line, "*USER MATERIAL, CONSTANTS=%d", &nprops) == 1) { in_um = 1; continue; }
+    if (in_um && got < nprops) { /* up to 8 comma-separated values per line */
+      int per = 0;
+      for (char *p = line, *end; got < nprops; p = end) {
+        while (*p == ' ' || *p == ',') p++;
+        if (*p == '\n' || *p == '\0') break;
+        props[got++] = strtod(p, &end);
+        per++;
+        if (end == p) fail_msg("not a number in '%s'", line);
+      }
+      assert_true(per <= 8);
+    }
+  }
+  assert_int_equal(pclose(f), 0);
+  assert_int_equal(nprops, 8);
+  assert_int_equal(got, 8);
+  assert_true(density == 1.04e-9);
+  assert_int_equal(delete_var, 1);
+  assert_int_equal(depvar, 1);
+  assert_true(props[2] == 1000.0); /* S = 1 */
+  qrh_material m;
+  assert_int_equal(qrh_material_init(&m, "qr-separable", NULL, (double[]){1.5, -18.1, 1.11, 22.2, 75}, 5, NULL), QRH_OK);
+  blk_t b;
+  blk_init(&b, 7, 3, depvar);
+  memcpy(b.props, props, sizeof props);
+  b.nprops = nprops;
+  qrh_rng r = {45};
+  static double F[MAXB][9], R[MAXB][9];
+  random_block(&b, &r, F, R, 0);
+  blk_call(&b, "CORTEX");
+  for (int k = 0; k < 7; k++) {
+    double sg[6], sh[6];
+    assert_int_equal(qrh_eval_cauchy(&m, F[k], NULL, sg, NULL, NULL), QRH_OK);
+    corotate(R[k], sg, sh);
+    for (int c = 0; c < 6; c++) qrh_assert_close(b.S1[k + 7 * c], sh[c], 0, TOL_SIGMA * qrh_max_abs(sh, 6), "CLI block sigma");
+    assert_true(b.st1[k] == 1.0);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_cli_explicit_block),
       cmocka_unit_test(test_against_c_api), cmocka_unit_test(test_packaging),
       cmocka_unit_test(test_failures),      cmocka_unit_test(test_reports_and_layouts),
       cmocka_unit_test(test_threads),

@@ -3,11 +3,14 @@
  *
  *   qrhyper props --model NAME [--case ID] [--params p1,...] [--vol NAME]
  *                 [--axes a1,a2,a3,b1,b2,b3] [--convention auto|nlgeom|tl]
- *                 [--for calculix|abaqus] [--name MATERIAL]
+ *                 [--for calculix|abaqus] [--name MATERIAL] [--explicit [--density RHO]]
  *
  * 8 values per line. CalculiX reads a temperature after the constants; when their number
  * is a multiple of 8 that temperature needs a line of its own, printed with --for calculix
- * (the default) and omitted with --for abaqus. */
+ * (the default) and omitted with --for abaqus. --explicit (explicit dynamics, issue 14)
+ * sets the stress-only digit S of PROPS(3) and prints the block for CalculiX's
+ * *DYNAMIC, EXPLICIT (the UMAT) or, with --for abaqus, for Abaqus/Explicit (the VUMAT, with
+ * *DEPVAR, DELETE=1: the deletion flag); --density adds the *DENSITY card. */
 #include <stdio.h>
 #include <string.h>
 
@@ -21,9 +24,19 @@ static void put_value(char *buf, size_t len, double x) {
 
 int cli_props(int argc, char **argv) {
   static const char *const allowed[] = {"--model", "--params", "--case", "--vol", "--axes",
-                                        "--convention", "--for", "--name", NULL};
+                                        "--convention", "--for", "--name", "--density", NULL};
+  static const char *const flags[] = {"--explicit", NULL};
   const char *cmd = "props";
-  if (cli_check_options(cmd, argc, argv, allowed, NULL)) return 2;
+  if (cli_check_options(cmd, argc, argv, allowed, flags)) return 2;
+  const int expl = cli_flag(argc, argv, "--explicit");
+  double density = 0;
+  const char *ds = cli_opt(argc, argv, "--density");
+  if (ds) {
+    if (!expl) return cli_fail(cmd, "--density belongs to --explicit (explicit dynamics)");
+    if (cli_parse_double(cmd, "--density", ds, &density)) return 2;
+    if (!(density > 0))
+      return cli_fail(cmd, "--density %g: need a mass per unit reference volume > 0", density);
+  }
   qrh_material m;
   if (cli_material(cmd, argc, argv, &m)) return 2;
   const char *as = cli_opt(argc, argv, "--axes");
@@ -54,6 +67,7 @@ int cli_props(int argc, char **argv) {
   double props[QRH_UMAT_NHEAD + QRH_UMAT_NAXES + QRH_MAX_PARAMS];
   int n = 0;
   qrh_error e;
+  if (expl) mode |= QRH_UMAT_STRESS_ONLY;
   if (qrh_umat_props_encode(&m, mode, props, (int)(sizeof props / sizeof props[0]), &n, &e))
     return cli_fail(cmd, "%s", e.msg);
   /* the encoded block must decode to the same material (guards the layout) */
@@ -70,8 +84,11 @@ int cli_props(int argc, char **argv) {
   printf("** qrhyper %s: model %s (id %d), case %s (code %d), volumetric %s, axes %s\n",
          qrh_version(), qrh_model_name(t), qrh_model_id(t), m.kase ? m.kase->id : "-", m.kase ? m.kase->code : 0,
          qrh_vol_name(m.vol), m.has_axes ? "given" : "global");
-  printf("** convention: %s\n", conv[mode]);
+  printf("** convention: %s\n", conv[mode & ~QRH_UMAT_STRESS_ONLY]);
   printf("** PROPS(1) model id, PROPS(2) case code, PROPS(3) options V + 10 A + 100 M\n");
+  if (expl)
+    printf("** explicit dynamics: PROPS(3) + 1000 (S = 1, stress only: the UMAT leaves DDSDDE "
+           "untouched from KINC = 1 on)\n");
   int k0 = QRH_UMAT_NHEAD;
   if (m.has_axes) {
     printf("** PROPS(4..6) axis a, PROPS(7..9) axis b\n");
@@ -83,10 +100,21 @@ int cli_props(int argc, char **argv) {
   if (calculix)
     printf("** CalculiX: *MATERIAL, NAME=@ABAQUS_QRHYPER (or @ABAQUS_QRHYPER@ANYTHING), "
            "libQRHYPER.so on LD_LIBRARY_PATH\n");
-  else
+  else if (!expl)
     printf("** Abaqus: link libqrhyper (see README); plane stress wants *DEPVAR >= 1 "
            "(STATEV(1) = F33)\n");
+  if (expl && calculix)
+    printf("** CalculiX *DYNAMIC, EXPLICIT: the same umat_; the material needs *DENSITY\n");
+  else if (expl)
+    printf("** Abaqus/Explicit: VUMAT vumat_ of libqrhyper (see README, double precision); "
+           "*DENSITY required; STATEV(1) = 1, 0 at a failed point (*DEPVAR, DELETE=1)\n");
   if (name) printf("*MATERIAL, NAME=%s\n", name);
+  if (expl && ds) {
+    char v[40];
+    put_value(v, sizeof v, density);
+    printf("*DENSITY\n%s\n", v);
+  }
+  if (expl && !calculix) printf("*DEPVAR, DELETE=1\n1\n");
   printf("*USER MATERIAL, CONSTANTS=%d\n", n);
   for (int k = 0; k < n; k++) {
     char v[40];
