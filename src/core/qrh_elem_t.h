@@ -77,10 +77,20 @@ static inline QE_T QE_FN(qrhi_log1p_far)(QE_T x) {
   return QE_FN(qrhi_log_core)(u) + (x - (u - 1.0)) / u;
 }
 
-/* cbrt x, positive normal x: y = exp(log(x) / 3) (kernels above), one Newton step. */
+/* cbrt x, positive normal x (FreeBSD's s_cbrt.c, Bruce Evans): 1/3 of the exponent bits
+ * for a 5-bit first guess t, a degree-4 polynomial in t^3/x to 23 bits, t rounded away from
+ * zero to 23 bits, one Newton step to 53 bits (< 0.667 ulp there). The integer division of
+ * the high word by 3 is a multiply-shift: hx / 3 = (hx * 0xAAAAAAAB) >> 33 for hx < 2^32. */
 static inline QE_T QE_FN(qrhi_cbrt_core)(QE_T x) {
-  QE_T y, ym1;
-  QE_FN(qrhi_exp_kernel)(QE_FN(qrhi_log_core)(x) * (1.0 / 3.0), &y, &ym1);
-  (void)ym1;
-  return y - (y - x / (y * y)) * (1.0 / 3.0);
+  const QE_I hx = (QE_I)((QE_U)QE_BITS(x) >> 32);
+  const QE_I third = (QE_I)(((QE_U)hx * 0xAAAAAAABULL) >> 33);
+  QE_T t = QE_REAL((third + 715094163LL) << 32); /* B1 = (1023 - 1023/3 - 0.0331) 2^20 */
+  QE_T r = (t * t) * (t / x);
+  t = t * ((1.87595182427177009643 + r * (-1.88497979543377169875 + r * 1.621429720105354466140)) +
+           ((r * r) * r) * (-0.758397934778766047437 + r * 0.145996192886612446982));
+  t = QE_REAL((QE_BITS(t) + 0x80000000LL) & -0x40000000LL); /* & 0xffffffffc0000000 */
+  const QE_T s = t * t, w = t + t;
+  r = x / s;
+  r = (r - t) / (w + r);
+  return t + t * r;
 }

@@ -1,7 +1,8 @@
 # verification/calculix/calculix.mk - CalculiX 2.20 end-to-end checks of the UMAT.
 #   make check-calculix   build ccx with external-behaviour support (cached in $(B)/ccx,
 #                         outside git) and run the decks of run_decks.py against
-#                         libQRHYPER.so (@ABAQUS_QRHYPER) and the built-in NEO HOOKE.
+#                         libQRHYPER.so (@ABAQUS_QRHYPER) and the built-in NEO HOOKE,
+#                         ARRUDA-BOYCE and OGDEN, static and explicit (*DYNAMIC, EXPLICIT).
 DEB_PACKAGES += libspooles-dev libarpack2-dev liblapack-dev libblas-dev gfortran dpkg-dev python3
 CHECK_TARGETS += check-calculix
 
@@ -12,5 +13,11 @@ CCX := $(B)/ccx/ccx
 ccx:
 	@verification/calculix/build_ccx.sh $(B)
 
-check-calculix: ccx $(SHARED) $(CLI)
-	python3 verification/calculix/run_decks.py --ccx $(CCX) --lib $(B) --work $(B)/calculix --cli $(CLI)
+# the timing reference of the explicit decks (not part of the library): svk_umat.c
+$(B)/calculix/floor/libSVKFLOOR.so: verification/calculix/svk_umat.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -fPIC -shared -o $@ $<
+
+check-calculix: ccx $(SHARED) $(CLI) $(B)/calculix/floor/libSVKFLOOR.so
+	python3 verification/calculix/run_decks.py --ccx $(CCX) --lib $(B) --work $(B)/calculix --cli $(CLI) \
+	  --floor-lib $(B)/calculix/floor

@@ -22,6 +22,33 @@ timing of deck (c). Exit status 1 on any mismatch. Tolerances:
   invalid PROPS: ccx cuts the increment through PNEWDT and stops; one report line
   threads: UMAT OMP_NUM_THREADS=2 vs 1, max normalized difference <= 1e-6 and equal
            iteration counts (identical text is reported when it happens)
+
+Explicit dynamics (*DYNAMIC, EXPLICIT; CalculiX explicit calls the same umat_, the UMAT
+blocks from `qrhyper props --explicit`, i.e. the stress-only digit of PROPS(3)):
+  (e) the 10x10x10 block of (c), density 1e-3, the top face pulled 4 % and sheared 3 % at
+      once (step loading), period 0.05, CalculiX's Courant increment: qr-neo-hookean
+      (1, 100) UMAT vs built-in NEO HOOKE (0.5, 0.02), reaction forces every 20 increments
+      <= TOL_FE; the stress-only UMAT vs the full-tangent UMAT (identical .dat text); the
+      UMAT with OMP_NUM_THREADS=2 vs 1 (<= TOL_FE);
+  (f) the block with brain parameters (mu 1.5, alpha -18.1, kappa 75 = 2/D1): stable by
+      design - the same displacements ramped linearly over the period (*AMPLITUDE) instead
+      of applied at once, and the increment capped at DT_BRAIN = 2.5e-4 (below both codes'
+      Courant estimates, so both use the same increments): built-in OGDEN, N=1 finite, the
+      registry's ogden-1 UMAT vs OGDEN <= TOL_OGDEN = 1e-4 (the built-in's principal
+      stretches come from the trigonometric cubic formula with 1e-5/1e-10 coincidence
+      cut-offs, which loses digits near equal stretches, i.e. near F = I: the static deck (a)
+      agrees to 1e-13 once the stretches separate), qr-separable UMAT finite, no report;
+      informative: the same deck with step loading (the issue's caveat) ends with NaN;
+  (g) impact: a confined soft column (1 x 1 x 120 C3D8, h = 0.01, lateral displacements 0:
+      uniaxial strain) struck at z = 0 by a velocity pulse (v0 = 0.28 for 0.5 ms): the
+      dilatational wave's arrival at z = 0.3 and 0.9 (time of half the final displacement)
+      gives c = 0.6 / (t2 - t1), compared with sqrt((kappa + 4 mu/3) / rho) within
+      TOL_WAVE = 1 % for qr-neo-hookean (UMAT and built-in, whose sensor displacements agree
+      to TOL_FE) and qr-separable (brain parameters);
+  timing: interleaved rounds (median) of (e) UMAT / built-in NEO HOOKE (and the
+      full-tangent UMAT and, with --floor-lib, a St. Venant-Kirchhoff UMAT through the same
+      interface, svk_umat.c: what CalculiX's user-material interface costs by itself; both
+      informative) and (f) qr-separable UMAT / built-in OGDEN.
 """
 import argparse
 import math
@@ -37,6 +64,12 @@ AB = dict(mu=1.0, lambda_m=2.5, kappa=50.0)  # arruda-boyce (id 9) vs *HYPERELAS
 TOL_FE = 1e-6
 SEP = dict(mu=1.5, alpha=-18.0, mu_s=1.0, beta=5.0, kappa=1.0e5)
 TOL_SEP_SHEAR = 2e-6
+
+TOL_OGDEN = 1e-4
+TOL_WAVE = 0.01
+DT_BRAIN = 2.5e-4
+BRAIN = dict(mu=1.5, alpha=-18.1, mu_s=1.11, beta=22.2, kappa=75.0, rho=1e-3)
+EXPL_NH = dict(mu=1.0, kappa=100.0, rho=1e-3)
 
 failures = []
 notes = []
@@ -192,14 +225,294 @@ def deck_c(mat, name, n=10):
     return "\n".join(lines) + "\n"
 
 
+# ------------------------------------------------------------------ explicit dynamics
+
+def props_block(model, params, name, explicit=True):
+    """The *MATERIAL/*USER MATERIAL block as `qrhyper props` prints it (--explicit: S digit)."""
+    args = [CLI, "props", "--model", model, "--params", ",".join(repr(p) for p in params),
+            "--name", name] + (["--explicit"] if explicit else [])
+    return subprocess.run(args, stdout=subprocess.PIPE, text=True, check=True).stdout
+
+
+def explicit_cards(kind, name):
+    b, nh = BRAIN, EXPL_NH
+    if kind == "nh_umat":
+        return props_block("qr-neo-hookean", (nh["mu"], nh["kappa"]), name)
+    if kind == "nh_umat_full":  # without the stress-only digit (DDSDDE every call)
+        return props_block("qr-neo-hookean", (nh["mu"], nh["kappa"]), name, explicit=False)
+    if kind == "nh_builtin":
+        return (f"*MATERIAL, NAME={name}\n*HYPERELASTIC, NEO HOOKE\n"
+                f"{nh['mu'] / 2!r}, {2.0 / nh['kappa']!r}\n")
+    if kind == "og_umat":
+        return props_block("ogden-1", (b["mu"], b["alpha"], b["kappa"]), name)
+    if kind == "og_builtin":
+        return (f"*MATERIAL, NAME={name}\n*HYPERELASTIC, OGDEN, N=1\n"
+                f"{b['mu']!r}, {b['alpha']!r}, {2.0 / b['kappa']!r}\n")
+    if kind == "sep_umat":
+        return props_block("qr-separable", (b["mu"], b["alpha"], b["mu_s"], b["beta"], b["kappa"]), name)
+    raise ValueError(kind)
+
+
+def deck_explicit_block(mat, name, rho, n=10, ramp=False, dtmax=None, period=0.05):
+    """The 10x10x10 block, *DYNAMIC, EXPLICIT: top pulled 4 % and sheared 3 %, at once
+    (the issue's deck) or ramped over the period; dtmax caps the increment."""
+    lines = ["*NODE, NSET=NALL"]
+    nid = lambda i, j, k: 1 + i + (n + 1) * (j + (n + 1) * k)
+    for k in range(n + 1):
+        for j in range(n + 1):
+            for i in range(n + 1):
+                lines.append(f"{nid(i, j, k)}, {i / n!r}, {j / n!r}, {k / n!r}")
+    lines.append("*ELEMENT, TYPE=C3D8, ELSET=EALL")
+    e = 1
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                c = [nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k),
+                     nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
+                     nid(i, j + 1, k + 1)]
+                lines.append(f"{e}, " + ", ".join(map(str, c)))
+                e += 1
+    for nm, sel in (("BOT", 0), ("TOP", n)):
+        s_ = [nid(i, j, sel) for j in range(n + 1) for i in range(n + 1)]
+        lines.append(f"*NSET, NSET={nm}")
+        for a in range(0, len(s_), 16):
+            lines.append(", ".join(map(str, s_[a:a + 16])))
+    if ramp:
+        lines.append(f"*AMPLITUDE, NAME=RAMP\n0., 0., {period!r}, 1.")
+    lines.append(mat.rstrip("\n"))
+    lines.append(f"*DENSITY\n{rho!r}")
+    lines.append(f"*SOLID SECTION, ELSET=EALL, MATERIAL={name}")
+    ctl = f"1e-4, {period!r}" + (f", {dtmax / 100!r}, {dtmax!r}" if dtmax else "")
+    lines.append(f"*STEP, NLGEOM, INC=1000000\n*DYNAMIC, EXPLICIT\n{ctl}")
+    lines.append("*BOUNDARY\nBOT, 1, 3, 0.")
+    lines.append("*BOUNDARY" + (", AMPLITUDE=RAMP" if ramp else "") +
+                 "\nTOP, 1, 1, 0.03\nTOP, 2, 2, 0.\nTOP, 3, 3, 0.04")
+    lines += ["*NODE PRINT, NSET=TOP, TOTALS=ONLY, FREQUENCY=20", "RF", "*END STEP"]
+    return "\n".join(lines) + "\n"
+
+
+IMPACT = dict(n=120, h=0.01, v0=0.28, tp=5e-4, tend=4.5e-3, sensors=(0.3, 0.9))
+
+
+def deck_impact(mat, name, rho):
+    """A confined soft column along z (1 x 1 x n C3D8, every node ux = uy = 0: uniaxial
+    strain), far end fixed, struck at z = 0 by a velocity pulse: u_z(0, t) = v0 min(t, tp)."""
+    p = IMPACT
+    n, h = p["n"], p["h"]
+    lines = ["*NODE, NSET=NALL"]
+    nid = lambda i, j, k: 1 + i + 2 * (j + 2 * k)
+    for k in range(n + 1):
+        for j in range(2):
+            for i in range(2):
+                lines.append(f"{nid(i, j, k)}, {i * h!r}, {j * h!r}, {k * h!r}")
+    lines.append("*ELEMENT, TYPE=C3D8, ELSET=EALL")
+    for k in range(n):
+        c = [nid(0, 0, k), nid(1, 0, k), nid(1, 1, k), nid(0, 1, k), nid(0, 0, k + 1),
+             nid(1, 0, k + 1), nid(1, 1, k + 1), nid(0, 1, k + 1)]
+        lines.append(f"{k + 1}, " + ", ".join(map(str, c)))
+    lines.append("*NSET, NSET=HIT\n" + ", ".join(str(nid(i, j, 0)) for j in range(2) for i in range(2)))
+    lines.append("*NSET, NSET=FAR\n" + ", ".join(str(nid(i, j, n)) for j in range(2) for i in range(2)))
+    for s_, z in enumerate(p["sensors"]):
+        lines.append(f"*NSET, NSET=S{s_ + 1}\n{nid(0, 0, round(z / h))}")
+    lines.append(f"*AMPLITUDE, NAME=PULSE\n0., 0., {p['tp']!r}, {p['v0'] * p['tp']!r}, "
+                 f"{p['tend']!r}, {p['v0'] * p['tp']!r}")
+    lines.append(mat.rstrip("\n"))
+    lines.append(f"*DENSITY\n{rho!r}")
+    lines.append(f"*SOLID SECTION, ELSET=EALL, MATERIAL={name}")
+    lines.append(f"*STEP, NLGEOM, INC=1000000\n*DYNAMIC, EXPLICIT\n1e-6, {p['tend']!r}")
+    lines.append("*BOUNDARY\nNALL, 1, 2, 0.\nFAR, 3, 3, 0.")
+    lines.append("*BOUNDARY, AMPLITUDE=PULSE\nHIT, 3, 3, 1.")
+    for s_ in range(len(p["sensors"])):
+        lines.append(f"*NODE PRINT, NSET=S{s_ + 1}, FREQUENCY=1\nU")
+    lines.append("*END STEP")
+    return "\n".join(lines) + "\n"
+
+
+def parse_displacements(path):
+    """{set name: [(time, uz), ...]} from the .dat displacement blocks (one node per set)."""
+    out, cur = {}, None
+    for line in open(path):
+        s_ = line.strip()
+        if s_.startswith("displacements"):
+            w = s_.split()
+            cur = (w[-4], float(w[-1]))
+            out.setdefault(cur[0], [])
+        elif s_ and cur:
+            try:
+                out[cur[0]].append((cur[1], float(s_.split()[3])))
+            except (ValueError, IndexError):
+                pass
+            cur = None
+    return out
+
+
+def arrival_speed(series):
+    """c = (z2 - z1) / (t2 - t1), t_i the time sensor i reaches half the pulse's displacement."""
+    p = IMPACT
+    level = 0.5 * p["v0"] * p["tp"]
+    times = []
+    for name in ("S1", "S2"):
+        t = None
+        for (t0, u0), (t1, u1) in zip(series[name], series[name][1:]):
+            if u0 < level <= u1:
+                t = t0 + (level - u0) / (u1 - u0) * (t1 - t0)
+                break
+        times.append(t)
+    if None in times:
+        return None, times
+    return (p["sensors"][1] - p["sensors"][0]) / (times[1] - times[0]), times
+
+
+def all_finite(run):
+    return run is not None and all(math.isfinite(v) for _, _, rows in run["dat"]
+                                   for r in rows for v in r)
+
+
+def explicit_checks(args, summary):
+    """Decks (e), (f), (g); returns the runs the timing reuses."""
+    nh, b = EXPL_NH, BRAIN
+    U, N = "@ABAQUS_QRHYPER", "NH"
+    t0 = time.perf_counter()
+    # (e) the issue's block: UMAT (stress only) vs NEO HOOKE, the full-tangent UMAT, 2 threads
+    ru = run_ccx(args, "e_umat", deck_explicit_block(explicit_cards("nh_umat", U), U, nh["rho"]))
+    rb = run_ccx(args, "e_builtin", deck_explicit_block(explicit_cards("nh_builtin", N), N, nh["rho"]))
+    rf = run_ccx(args, "e_umat_full", deck_explicit_block(explicit_cards("nh_umat_full", U), U, nh["rho"]))
+    r2 = run_ccx(args, "e_umat_omp2", deck_explicit_block(explicit_cards("nh_umat", U), U, nh["rho"]),
+                 threads=2)
+    res = compare_runs("explicit block (e) UMAT vs built-in NEO HOOKE", ru, rb, TOL_FE,
+                       iterations=False)
+    if res:
+        summary.append(f"explicit block (e) (qr-neo-hookean UMAT, stress only, vs built-in NEO "
+                       f"HOOKE; step loading, Courant increment): reaction forces "
+                       f"{res[0]['RF']:.2e} (max normalized difference) over {len(ru['dat'])} "
+                       f"printed blocks")
+    if ru and rf:
+        same = ru["dattext"] == rf["dattext"]
+        check(same, "explicit block (e): the stress-only UMAT (PROPS(3) S = 1) gives the full-"
+                    "tangent UMAT's .dat text")
+    res2 = compare_runs("explicit block (e) UMAT OMP_NUM_THREADS=2 vs 1", r2, ru, TOL_FE,
+                        iterations=False)
+    if res2 and ru and r2:
+        summary.append(f"explicit block (e) OMP_NUM_THREADS=2 vs 1: max normalized difference "
+                       f"{max(res2[0].values()):.2e}, .dat text identical: "
+                       f"{ru['dattext'] == r2['dattext']}")
+    # (f) brain parameters, made stable: ramp + increment cap
+    OG, UO, US = "OG", "@ABAQUS_QRHYPER@OG", "@ABAQUS_QRHYPER@SEP"
+    deck = lambda kind, name: deck_explicit_block(explicit_cards(kind, name), name, b["rho"],
+                                                  ramp=True, dtmax=DT_BRAIN)
+    rog = run_ccx(args, "f_ogden_builtin", deck("og_builtin", OG))
+    ruo = run_ccx(args, "f_ogden_umat", deck("og_umat", UO))
+    rse = run_ccx(args, "f_sep_umat", deck("sep_umat", US))
+    check(all_finite(rog), "explicit brain block (f): built-in OGDEN, N=1 stable (finite reaction "
+                           "forces) with the ramp and the increment cap")
+    res = compare_runs("explicit brain block (f) ogden-1 UMAT vs built-in OGDEN, N=1", ruo, rog,
+                       TOL_OGDEN, iterations=False)
+    reports = [l for l in (rse["log"] if rse else "").splitlines() if l.startswith("qrhyper")]
+    check(all_finite(rse) and not reports, "explicit brain block (f): qr-separable UMAT stable "
+          f"(finite reaction forces, {len(reports)} failure reports)")
+    if res and rse:
+        fz = lambda r: r["dat"][-1][2][0][2]
+        summary.append(f"explicit brain block (f) (ramp over the period, increment capped at "
+                       f"{DT_BRAIN:g}): ogden-1 UMAT vs built-in OGDEN reaction forces "
+                       f"{res[0]['RF']:.2e} (tolerance {TOL_OGDEN:g}); final top force z: OGDEN "
+                       f"{fz(rog):.6g}, ogden-1 UMAT {fz(ruo):.6g}, qr-separable UMAT {fz(rse):.6g}")
+    rstep = run_ccx(args, "f_ogden_builtin_step", deck_explicit_block(
+        explicit_cards("og_builtin", OG), OG, b["rho"]))
+    if rstep:
+        summary.append(f"explicit brain block with the issue's step loading and Courant increment "
+                       f"(informative): built-in OGDEN finite: {all_finite(rstep)}")
+    # (g) impact: wave arrival vs the dilatational wave speed
+    for kind, name, mu, kappa in (("nh_umat", U, nh["mu"], nh["kappa"]),
+                                  ("nh_builtin", N, nh["mu"], nh["kappa"]),
+                                  ("sep_umat", US, b["mu"], b["kappa"])):
+        rho = nh["rho"] if kind.startswith("nh") else b["rho"]
+        r = run_ccx(args, "g_impact_" + kind, deck_impact(explicit_cards(kind, name), name, rho))
+        if r is None:
+            continue
+        disp = parse_displacements(os.path.join(args.work, "g_impact_" + kind + ".dat"))
+        r["disp"] = disp
+        c_ref = math.sqrt((kappa + 4.0 * mu / 3.0) / rho)
+        c, times = arrival_speed(disp)
+        ok = c is not None and abs(c / c_ref - 1) <= TOL_WAVE
+        check(ok, f"impact (g) {kind}: arrival speed {c if c else float('nan'):.2f} vs "
+                  f"sqrt((kappa + 4 mu/3)/rho) = {c_ref:.2f} within {TOL_WAVE:.0%}")
+        if c:
+            summary.append(f"impact (g) {kind}: half-amplitude arrival at z = 0.3 / 0.9 at "
+                           f"{times[0] * 1e3:.4f} / {times[1] * 1e3:.4f} ms, c = {c:.2f} vs "
+                           f"sqrt((kappa + 4 mu/3)/rho) = {c_ref:.2f} ({c / c_ref - 1:+.2%})")
+        explicit_checks.impact = getattr(explicit_checks, "impact", {})
+        explicit_checks.impact[kind] = r
+    imp = getattr(explicit_checks, "impact", {})
+    if "nh_umat" in imp and "nh_builtin" in imp:
+        a_, b_ = imp["nh_umat"]["disp"], imp["nh_builtin"]["disp"]
+        worst = 0.0
+        for nm in ("S1", "S2"):
+            scale = max(abs(u) for _, u in b_[nm])
+            worst = max([worst] + [abs(x[1] - y[1]) / scale for x, y in zip(a_[nm], b_[nm])])
+        ok = len(a_["S1"]) == len(b_["S1"]) and worst <= TOL_FE
+        check(ok, f"impact (g): qr-neo-hookean UMAT vs built-in NEO HOOKE sensor displacements "
+                  f"{worst:.2e} <= {TOL_FE:g}")
+        summary.append(f"impact (g): UMAT vs built-in NEO HOOKE sensor displacements {worst:.2e}")
+    summary.append(f"explicit decks (e)-(g): {time.perf_counter() - t0:.1f} s wall")
+    return dict(e_umat=ru, e_builtin=rb)
+
+
+def explicit_timing(args, summary):
+    """Interleaved whole-run timing of the explicit decks (median over rounds)."""
+    nh, b = EXPL_NH, BRAIN
+    U, N, OG, US = "@ABAQUS_QRHYPER", "NH", "OG", "@ABAQUS_QRHYPER@SEP"
+    jobs = [("e_t_umat", deck_explicit_block(explicit_cards("nh_umat", U), U, nh["rho"])),
+            ("e_t_builtin", deck_explicit_block(explicit_cards("nh_builtin", N), N, nh["rho"])),
+            ("e_t_umat_full", deck_explicit_block(explicit_cards("nh_umat_full", U), U, nh["rho"])),
+            ("f_t_sep", deck_explicit_block(explicit_cards("sep_umat", US), US, b["rho"],
+                                            ramp=True, dtmax=DT_BRAIN)),
+            ("f_t_ogden", deck_explicit_block(explicit_cards("og_builtin", OG), OG, b["rho"],
+                                              ramp=True, dtmax=DT_BRAIN))]
+    floor = args.floor_lib and os.path.exists(os.path.join(args.floor_lib, "libSVKFLOOR.so"))
+    if floor:  # a St. Venant-Kirchhoff UMAT through the same interface (svk_umat.c)
+        F_ = "@ABAQUS_SVKFLOOR"
+        jobs.append(("e_t_floor", deck_explicit_block(
+            f"*MATERIAL, NAME={F_}\n*USER MATERIAL, CONSTANTS=2\n{nh['mu']!r}, {nh['kappa']!r}\n",
+            F_, nh["rho"])))
+    t = {j: [] for j, _ in jobs}
+    for _ in range(args.explicit_rounds):
+        for j, text in jobs:
+            r = run_ccx(args, j, text, libs=[args.floor_lib] if j == "e_t_floor" else None)
+            if r:
+                t[j].append((r["time"], r["cpu"]))
+    if not all(len(v) == args.explicit_rounds for v in t.values()) or not args.explicit_rounds:
+        return
+    ratio = lambda a, c, i: statistics.median(x[i] / y[i] for x, y in zip(t[a], t[c]))
+    med = lambda a, i: statistics.median(x[i] for x in t[a])
+    for i, what in ((0, "wall"), (1, "cpu")):
+        summary.append(
+            f"explicit whole-run {what} time, {args.explicit_rounds} interleaved rounds (median "
+            f"of per-round ratios): block (e) qr-neo-hookean UMAT (stress only) {med('e_t_umat', i):.3f} s "
+            f"/ built-in NEO HOOKE {med('e_t_builtin', i):.3f} s = {ratio('e_t_umat', 'e_t_builtin', i):.3f} "
+            f"(full-tangent UMAT {ratio('e_t_umat_full', 'e_t_builtin', i):.3f}); brain block (f) "
+            f"qr-separable UMAT {med('f_t_sep', i):.3f} s / built-in OGDEN, N=1 "
+            f"{med('f_t_ogden', i):.3f} s = {ratio('f_t_sep', 'f_t_ogden', i):.3f}")
+        if floor:
+            summary.append(f"explicit block (e) {what} time: a St. Venant-Kirchhoff UMAT (svk_umat.c, "
+                           f"the least work a material can do) through the same interface / built-in "
+                           f"NEO HOOKE = {ratio('e_t_floor', 'e_t_builtin', i):.3f}: the floor of "
+                           f"CalculiX's user-material interface")
+            print(f"MEASURED calculix_explicit_interface_floor_{what}_ratio "
+                  f"{ratio('e_t_floor', 'e_t_builtin', i):.4f}")
+        print(f"MEASURED calculix_explicit_nh_{what}_ratio {ratio('e_t_umat', 'e_t_builtin', i):.4f}")
+        print(f"MEASURED calculix_explicit_nh_full_tangent_{what}_ratio "
+              f"{ratio('e_t_umat_full', 'e_t_builtin', i):.4f}")
+        print(f"MEASURED calculix_explicit_sep_vs_ogden_{what}_ratio {ratio('f_t_sep', 'f_t_ogden', i):.4f}")
+
+
 # ------------------------------------------------------------------ running and parsing
 
-def run_ccx(args, job, text, threads=1):
+def run_ccx(args, job, text, threads=1, libs=None):
     path = os.path.join(args.work, job + ".inp")
     with open(path, "w") as f:
         f.write(text)
     env = dict(os.environ)
-    env["LD_LIBRARY_PATH"] = os.path.abspath(args.lib) + (
+    env["LD_LIBRARY_PATH"] = ":".join(os.path.abspath(d) for d in [args.lib] + (libs or [])) + (
         ":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
     env["OMP_NUM_THREADS"] = str(threads)
     env["CCX_NPROC_STIFFNESS"] = str(threads)
@@ -258,7 +571,7 @@ def block_diff(a, b):
     return num / den if den > 0 else num
 
 
-def compare_runs(tag, ra, rb, tol):
+def compare_runs(tag, ra, rb, tol, iterations=True):
     if ra is None or rb is None:
         return None
     ok_shape = len(ra["dat"]) == len(rb["dat"]) and all(
@@ -274,9 +587,10 @@ def compare_runs(tag, ra, rb, tol):
     its_b = [(r[1], r[2], r[3]) for r in rb["sta"]]
     check(worst["S"] <= tol, f"{tag}: stresses max normalized difference {worst['S']:.2e} <= {tol:g}")
     check(worst["RF"] <= tol, f"{tag}: reaction forces max normalized difference {worst['RF']:.2e} <= {tol:g}")
-    check(its_a == its_b and len(its_a) > 0,
-          f"{tag}: Newton iterations per increment {[r[2] for r in its_a]} vs "
-          f"{[r[2] for r in its_b]}")
+    if iterations:  # explicit runs have no Newton iterations (the printed blocks match)
+        check(its_a == its_b and len(its_a) > 0,
+              f"{tag}: Newton iterations per increment {[r[2] for r in its_a]} vs "
+              f"{[r[2] for r in its_b]}")
     return worst, its_a
 
 
@@ -302,6 +616,10 @@ def main():
     ap.add_argument("--lib", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--timing-rounds", type=int, default=5)
+    ap.add_argument("--explicit-rounds", type=int, default=3,
+                    help="interleaved rounds of the explicit timing (0: skip)")
+    ap.add_argument("--floor-lib", help="directory of libSVKFLOOR.so (svk_umat.c): the "
+                    "timing floor of CalculiX's user-material interface")
     ap.add_argument("--cli", help="qrhyper CLI: take the *USER MATERIAL blocks from `qrhyper props`")
     args = ap.parse_args()
     global CLI
@@ -428,6 +746,13 @@ def main():
                            f"through the UMAT {m1_:.3f} s, ratio {m1_ / mb_:.3f}")
             print(f"MEASURED calculix_deck_c_{what}_ratio {mu_ / mb_:.4f}")
             print(f"MEASURED calculix_deck_c_{what}_ratio_model1 {m1_ / mb_:.4f}")
+
+    # explicit dynamics (needs the CLI for the `qrhyper props --explicit` blocks)
+    if CLI:
+        explicit_checks(args, summary)
+        explicit_timing(args, summary)
+    else:
+        check(False, "explicit decks need --cli (the blocks come from `qrhyper props --explicit`)")
 
     print("\nSUMMARY")
     for s in summary:
