@@ -46,12 +46,12 @@ check-symbols: $(SHARED)
 	@nm -D --defined-only $(SHARED) | awk '{print $$NF}' | sort > $(B)/exported-symbols.txt
 	@echo "check-symbols: $$(wc -l < $(B)/exported-symbols.txt) symbols exported by $(SHARED):"
 	@tr '\n' ' ' < $(B)/exported-symbols.txt; echo
-	@bad=$$(grep -Ev '^(qrh_[A-Za-z0-9_]+|v?umat_|v?umat|qrhyper_umat_[A-Za-z0-9_]+)$$' $(B)/exported-symbols.txt); \
+	@bad=$$(grep -Ev '^(qrh_[A-Za-z0-9_]+|v?umat_|v?umat|qrhyper_umat_[A-Za-z0-9_]+|qrhyper_vumat_)$$' $(B)/exported-symbols.txt); \
 	  if [ -n "$$bad" ]; then echo "check-symbols: not part of the public API:" $$bad; exit 1; fi
 	@data=$$(nm -D --defined-only $(SHARED) | awk '$$2 !~ /^[TW]$$/ {print $$NF}'); \
 	  if [ -n "$$data" ]; then echo "check-symbols: exported data symbols:" $$data; exit 1; fi
 	@# the exported functions are exactly those the user header declares
-	@grep -v '^static' include/qrhyper/qrhyper.h | sed -n 's/^[a-z].*[ *]\(qrh_[a-z0-9_]*\)(.*/\1/p; s/^void \(v\{0,1\}umat_\{0,1\}\)(.*/\1/p; s/^void \(qrhyper_umat_[a-z_]*\)(.*/\1/p' \
+	@grep -v '^static' include/qrhyper/qrhyper.h | sed -n 's/^[a-z].*[ *]\(qrh_[a-z0-9_]*\)(.*/\1/p; s/^void \(v\{0,1\}umat_\{0,1\}\)(.*/\1/p; s/^void \(qrhyper_v\{0,1\}umat_[a-z_]*\)(.*/\1/p' \
 	  | sort -u > $(B)/declared-symbols.txt
 	@if ! cmp -s $(B)/declared-symbols.txt $(B)/exported-symbols.txt; then \
 	  echo "check-symbols: exported (>) and declared in include/qrhyper/qrhyper.h (<) differ:"; \

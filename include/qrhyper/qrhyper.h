@@ -402,7 +402,7 @@ void qrhyper_umat_tl_(QRH_UMAT_ARGS);
  * defgradNew) / 2; in the packaging call (stepTime = totalTime = 0) stressOld +
  * DDSDDE(F = I) : strainInc. The last state variable is 1 at a good point, 0 at a failing
  * one (stressOld kept; *DEPVAR, DELETE=nstatev deletes it), reported once per material.
- * README "Explicit dynamics". */
+ * vumat_ and vumat are weak (README "Explicit dynamics"). */
 #define QRH_VUMAT_ARGS                                                                      \
   const int *nblock, const int *ndir, const int *nshr, const int *nstatev,                 \
       const int *nfieldv, const int *nprops, const int *lanneal, const double *stepTime,   \
@@ -416,6 +416,8 @@ void qrhyper_umat_tl_(QRH_UMAT_ARGS);
       double *enerInternNew, double *enerInelasNew, size_t cmname_len
 void vumat_(QRH_VUMAT_ARGS);
 void vumat(QRH_VUMAT_ARGS);
+/* The same, not weak: the entry an Abaqus user-subroutine shim calls (README). */
+void qrhyper_vumat_(QRH_VUMAT_ARGS);
 
 /* ========================================================= fitting [sections 6, 7, 8] */
 /* data     two-column CSV curves (header line; stretch or shear amount, nominal stress),

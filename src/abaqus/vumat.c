@@ -258,8 +258,8 @@ static void entry(QRH_VUMAT_ARGS) {
       stretchNew, defgradNew, fieldNew, stressNew, stateNew, enerInternNew, enerInelasNew, \
       cmname_len
 
-/* Weak, like umat_: a user's own VUMAT (e.g. a shim calling another material first)
- * overrides them. */
+/* Weak, like umat_: a user's own VUMAT (the Abaqus shim tests/fortran/qrhyper_vumat.f,
+ * which calls qrhyper_vumat_) overrides them. */
 #if defined(__GNUC__)
 #define QRH_WEAK_V __attribute__((weak))
 #else
@@ -267,3 +267,4 @@ static void entry(QRH_VUMAT_ARGS) {
 #endif
 QRH_WEAK_V void vumat_(QRH_VUMAT_ARGS) { entry(QRH_VUMAT_PASS); }
 QRH_WEAK_V void vumat(QRH_VUMAT_ARGS) { entry(QRH_VUMAT_PASS); }
+void qrhyper_vumat_(QRH_VUMAT_ARGS) { entry(QRH_VUMAT_PASS); }

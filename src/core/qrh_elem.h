@@ -1,11 +1,14 @@
 /* qrh_elem.h - the library's own log, log1p, cbrt (double), the scalar instance of
  * qrh_elem_t.h. The double pipeline uses them (qrh_scalar.h: QLOG, QLOG1P, QCBRT) so that
  * the batched stress kernel, whose lanes run the same kernels (qrh_lanes_t.h), returns
- * exactly the scalar path's numbers; libm's log1p is more accurate by about one ulp, but
- * it cannot be vectorized, and matching it to the last bit in lanes would need its tables.
- * Measured against long double in tests/test_core_lanes.c: log < 1 ulp, log1p < 1.3 ulp,
- * cbrt < 1 ulp. Arguments outside the fast range take libm (NaN, Inf, zero, negative,
- * subnormal), so the callers' guards see libm's results there. */
+ * exactly the scalar path's numbers: libm's functions cannot be vectorized, and matching
+ * them to the last bit in lanes would need their tables. log and log1p are fdlibm's
+ * algorithms, cbrt FreeBSD's (Bruce Evans); measured against long double in
+ * tests/test_core_block.c: log 0.79 ulp, log1p 1.10 ulp (libm's about 0.5), cbrt 0.67 ulp;
+ * throughput on the development machine log 4.8 ns (libm 3.8), cbrt 5.1 ns (libm 9.6).
+ * Arguments outside the fast range take libm (NaN, Inf, zero, negative, subnormal), so the
+ * callers' guards see libm's results there. Switching from libm moved the scalar results by
+ * ulps: the full-precision columns of `make demo` differ in their last digits from 0.3.0. */
 #ifndef QRH_ELEM_H
 #define QRH_ELEM_H
 

@@ -1,7 +1,8 @@
 # tests/fortran/fortran.mk - gfortran programs call the UMAT exactly as Abaqus does and
 # compare with the C API (ref.c): umat_caller (libqrhyper.a's umat_), umat_caller_shim
 # (the Abaqus shim qrhyper_abaqus.f overriding the weak umat_, linked with libqrhyper.so),
-# vumat_caller (vumat as Abaqus/Explicit calls it, linked with libqrhyper.so).
+# vumat_caller (vumat as Abaqus/Explicit calls it, linked with libqrhyper.so), and
+# vumat_caller_shim (the same through the Abaqus/Explicit shim qrhyper_vumat.f).
 # Run by `make check` (check-fortran).
 DEB_PACKAGES += gfortran
 CHECK_TARGETS += check-fortran
@@ -25,9 +26,18 @@ $(B)/tests/fortran/vumat_caller: tests/fortran/vumat_caller.F90 $(B)/tests/fortr
 	$(QRH_FC) $(QRH_FFLAGS) -o $@ $< $(B)/tests/fortran/ref.o -L$(B) -Wl,-rpath,$(abspath $(B)) \
 	  -lqrhyper $(LDLIBS)
 
+# the Abaqus/Explicit shim qrhyper_vumat.f overriding the weak vumat_
+$(B)/tests/fortran/vumat_caller_shim: tests/fortran/vumat_caller.F90 tests/fortran/qrhyper_vumat.f \
+    tests/fortran/VABA_PARAM.INC $(B)/tests/fortran/ref.o $(SHARED)
+	$(QRH_FC) $(QRH_FFLAGS) -o $@ $< tests/fortran/qrhyper_vumat.f $(B)/tests/fortran/ref.o \
+	  -L$(B) -Wl,-rpath,$(abspath $(B)) -lqrhyper $(LDLIBS)
+
 .PHONY: check-fortran
 check-fortran: $(B)/tests/fortran/umat_caller $(B)/tests/fortran/umat_caller_shim \
-    $(B)/tests/fortran/vumat_caller
+    $(B)/tests/fortran/vumat_caller $(B)/tests/fortran/vumat_caller_shim
 	@echo "== $(B)/tests/fortran/umat_caller"; $(B)/tests/fortran/umat_caller
 	@echo "== $(B)/tests/fortran/umat_caller_shim"; $(B)/tests/fortran/umat_caller_shim
 	@echo "== $(B)/tests/fortran/vumat_caller"; $(B)/tests/fortran/vumat_caller
+	@echo "== $(B)/tests/fortran/vumat_caller_shim"; $(B)/tests/fortran/vumat_caller_shim
+	@nm $(B)/tests/fortran/vumat_caller_shim | grep -q ' T vumat_$$' || \
+	  { echo "check-fortran: the shim's VUMAT does not define vumat_"; exit 1; }

@@ -1,0 +1,42 @@
+C     qrhyper_vumat.f - the Abaqus/Explicit user-subroutine file for qrhyper (double
+C     precision). Abaqus/Explicit calls VUMAT; this shim forwards every argument unchanged
+C     to qrhyper_vumat_ of libqrhyper (corotational stress, energy per unit mass, deletion
+C     flag in the last state variable; PROPS layout: `qrhyper props --explicit --for abaqus`).
+C     Use:  abaqus job=JOB user=qrhyper_vumat.f double=both   with libqrhyper on the link
+C     line (abaqus_v6.env: link_sl / link_exe += ['-L<prefix>/lib', '-lqrhyper', '-llapack',
+C     '-lblas']). The library's own VUMAT symbol is weak, so this one takes precedence.
+      SUBROUTINE VUMAT(
+C     Read only -
+     1  NBLOCK, NDIR, NSHR, NSTATEV, NFIELDV, NPROPS, LANNEAL,
+     2  STEPTIME, TOTALTIME, DT, CMNAME, COORDMP, CHARLENGTH,
+     3  PROPS, DENSITY, STRAININC, RELSPININC,
+     4  TEMPOLD, STRETCHOLD, DEFGRADOLD, FIELDOLD,
+     5  STRESSOLD, STATEOLD, ENERINTERNOLD, ENERINELASOLD,
+     6  TEMPNEW, STRETCHNEW, DEFGRADNEW, FIELDNEW,
+C     Write only -
+     7  STRESSNEW, STATENEW, ENERINTERNNEW, ENERINELASNEW)
+      INCLUDE 'VABA_PARAM.INC'
+      DIMENSION PROPS(NPROPS), DENSITY(NBLOCK), COORDMP(NBLOCK,*),
+     1  CHARLENGTH(NBLOCK), STRAININC(NBLOCK,NDIR+NSHR),
+     2  RELSPININC(NBLOCK,NSHR), TEMPOLD(NBLOCK),
+     3  STRETCHOLD(NBLOCK,NDIR+NSHR),
+     4  DEFGRADOLD(NBLOCK,NDIR+NSHR+NSHR),
+     5  FIELDOLD(NBLOCK,NFIELDV), STRESSOLD(NBLOCK,NDIR+NSHR),
+     6  STATEOLD(NBLOCK,NSTATEV), ENERINTERNOLD(NBLOCK),
+     7  ENERINELASOLD(NBLOCK), TEMPNEW(NBLOCK),
+     8  STRETCHNEW(NBLOCK,NDIR+NSHR),
+     8  DEFGRADNEW(NBLOCK,NDIR+NSHR+NSHR),
+     9  FIELDNEW(NBLOCK,NFIELDV),
+     1  STRESSNEW(NBLOCK,NDIR+NSHR), STATENEW(NBLOCK,NSTATEV),
+     2  ENERINTERNNEW(NBLOCK), ENERINELASNEW(NBLOCK)
+      CHARACTER*80 CMNAME
+      CALL QRHYPER_VUMAT(
+     1  NBLOCK, NDIR, NSHR, NSTATEV, NFIELDV, NPROPS, LANNEAL,
+     2  STEPTIME, TOTALTIME, DT, CMNAME, COORDMP, CHARLENGTH,
+     3  PROPS, DENSITY, STRAININC, RELSPININC,
+     4  TEMPOLD, STRETCHOLD, DEFGRADOLD, FIELDOLD,
+     5  STRESSOLD, STATEOLD, ENERINTERNOLD, ENERINELASOLD,
+     6  TEMPNEW, STRETCHNEW, DEFGRADNEW, FIELDNEW,
+     7  STRESSNEW, STATENEW, ENERINTERNNEW, ENERINELASNEW)
+      RETURN
+      END
