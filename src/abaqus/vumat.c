@@ -24,6 +24,7 @@
  * written outside stressNew, stateNew, enerInternNew, enerInelasNew (enerInelasOld copied:
  * no dissipation), each within its (nblock, ncomp) extent. No heap. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -72,9 +73,21 @@ static void good_point(const vumat_call *v, int k) {
   }
 }
 
-static void report(const vumat_call *v, int k, const char *reason) {
+/* The first failure of the material (cmname) in this process: one line on stderr; the
+ * reason (printf format) is formatted only then, not for every failing point. */
+static void report(const vumat_call *v, int k, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static void report(const vumat_call *v, int k, const char *fmt, ...) {
   const size_t nl = qrhi_fortran_name_length(v->cmname, v->name_len);
   if (!qrhi_report_first(v->cmname ? v->cmname : "", nl)) return;
+  char reason[QRH_MSG_LEN + 160];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(reason, sizeof reason, fmt, ap);
+  va_end(ap);
   /* coordMp(nblock, *): 3 coordinates in 3-D, the first 2 are all a 2-D element may have */
   char where[96] = "";
   if (v->coord && k >= 0 && v->ncomp == 6)
@@ -97,22 +110,31 @@ static void report(const vumat_call *v, int k, const char *reason) {
 /* Every point of the block fails (unsupported layout, bad PROPS). */
 static void fail_block(const vumat_call *v, const char *reason) {
   for (int k = 0; k < v->n; k++) fail_point(v, k);
-  report(v, 0, reason);
+  report(v, 0, "%s", reason);
 }
 
-/* det of (A + B) / 2 for VUMAT defgrad layouts (k-th point). */
-static double det_mid(const vumat_call *v, int k) {
-  if (!v->defgradOld || !v->defgradNew) return 1.0;
+/* F_ij (row major) -> defgrad column: (11,22,33,12,23,31,21,32,13), or (11,22,33,12,21)
+ * with -1 for the entries that are 0 in plane strain */
+static const int DCOL3[9] = {0, 3, 8, 6, 1, 4, 5, 7, 2}, DCOL1[9] = {0, 3, -1, 4, 1, -1, -1, -1, 2};
+
+/* The reference density of points k0 .. k0 + nc - 1, rho0 = density det(F_mid),
+ * F_mid = (defgradOld + defgradNew) / 2 (the midstep configuration's deformation
+ * gradient; density is the current density there), and en = W / rho0. */
+static void energy_per_mass(const vumat_call *v, int k0, int nc, const double *w, double *rho,
+                            double *en) {
   const size_t n = (size_t)v->n;
-  double f[9]; /* row major */
-  static const int c3[9] = {0, 3, 8, 6, 1, 4, 5, 7, 2}; /* F_ij -> column of (11,22,33,12,23,31,21,32,13) */
-  static const int c1[9] = {0, 3, -1, 4, 1, -1, -1, -1, 2};  /* (11,22,33,12,21) */
-  for (int a = 0; a < 9; a++) {
-    const int c = v->nshr == 3 ? c3[a] : c1[a];
-    f[a] = c < 0 ? 0.0 : 0.5 * (v->defgradOld[k + n * c] + v->defgradNew[k + n * c]);
+  const double *d = v->density + k0;
+  if (!v->defgradOld || !v->defgradNew) {
+    for (int j = 0; j < nc; j++) rho[j] = d[j], en[j] = w[j] / d[j];
+    return;
   }
-  return f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) +
-         f[2] * (f[3] * f[7] - f[4] * f[6]);
+  const double *A[9], *B[9];
+  for (int a = 0; a < 9; a++) {
+    const int c = v->nshr == 3 ? DCOL3[a] : DCOL1[a];
+    A[a] = c < 0 ? NULL : v->defgradOld + k0 + n * (size_t)c;
+    B[a] = c < 0 ? NULL : v->defgradNew + k0 + n * (size_t)c;
+  }
+  qrhi_mid_density(nc, A, B, d, w, rho, en); /* lane-parallel (src/core/block.c) */
 }
 
 /* Packaging call: stressNew = stressOld + D : strainInc (D with engineering-shear columns). */
@@ -182,30 +204,35 @@ static void run(const vumat_call *v) {
     }
     qrh_error ek;
     const int first = qrhi_stress_block(&pe->m, isa, nc, F, 1, S, 1, w, st, &ek);
+    /* the good points' outputs, column by column; failing points are overwritten below */
+    double rho[VUMAT_CHUNK];
+    double *en = v->enerInternNew + k0;
+    energy_per_mass(v, k0, nc, w, rho, en);
+    if (v->enerInelasNew)
+      for (int j = 0; j < nc; j++)
+        v->enerInelasNew[k0 + j] = v->enerInelasOld ? finite_or_zero(v->enerInelasOld[k0 + j]) : 0.0;
+    if (v->nstatev > 0) {
+      for (int q = 0; q + 1 < v->nstatev; q++) {
+        double *dst = v->stateNew + k0 + n * (size_t)q;
+        if (v->stateOld) memcpy(dst, v->stateOld + k0 + n * (size_t)q, sizeof *dst * (size_t)nc);
+        else memset(dst, 0, sizeof *dst * (size_t)nc);
+      }
+      double *flag = v->stateNew + k0 + n * (size_t)(v->nstatev - 1);
+      for (int j = 0; j < nc; j++) flag[j] = 1.0;
+    }
     for (int j = 0; j < nc; j++) {
+      const int bad_density = !(rho[j] > 0) || !isfinite(rho[j]) || !isfinite(en[j]);
+      if (st[j] == QRH_OK && !bad_density) continue;
       const int k = k0 + j;
-      const char *why = NULL;
-      char buf[QRH_MSG_LEN + 96];
-      if (st[j] != QRH_OK) {
-        snprintf(buf, sizeof buf, "at F = U = stretchNew: %s", j == first ? ek.msg : "evaluation failed");
-        why = buf;
-      } else {
-        const double rho0 = v->density[k] * det_mid(v, k), en = w[j] / rho0;
-        if (!(rho0 > 0) || !isfinite(rho0) || !isfinite(en)) {
-          snprintf(buf, sizeof buf,
-                   "density = %g with det((defgradOld + defgradNew)/2) = %g gives no positive "
-                   "finite reference density (energy per unit mass undefined)",
-                   v->density[k], det_mid(v, k));
-          why = buf;
-        } else {
-          v->enerInternNew[k] = en;
-          good_point(v, k);
-        }
-      }
-      if (why) {
-        fail_point(v, k);
-        if (!reported) report(v, k, why), reported = 1;
-      }
+      fail_point(v, k);
+      if (reported) continue;
+      reported = 1;
+      if (st[j] != QRH_OK)
+        report(v, k, "at F = U = stretchNew: %s", j == first ? ek.msg : "evaluation failed");
+      else
+        report(v, k, "density = %g gives the reference density density det((defgradOld + "
+                     "defgradNew)/2) = %g, not positive and finite (energy per unit mass "
+                     "undefined)", v->density[k], rho[j]);
     }
   }
 }
@@ -226,7 +253,7 @@ static void entry(QRH_VUMAT_ARGS) {
   if (v.n <= 0) return;
   if (!stressNew || !enerInternNew || !stressOld || (v.nstatev > 0 && !stateNew)) {
     vumat_call r = v; /* nothing can be written safely */
-    report(&r, -1, "NULL output array (stressNew, enerInternNew, stateNew) or stressOld");
+    report(&r, -1, "%s", "NULL output array (stressNew, enerInternNew, stateNew) or stressOld");
     return;
   }
   const int ok_layout = v.ndir == 3 && (v.nshr == 3 || v.nshr == 1);

@@ -186,6 +186,27 @@ int qrhi_lane_elem(int isa, int which, int n, const double *x, double *y) {
 #endif
 }
 
+void qrhi_mid_density(int n, const double *const A[9], const double *const B[9],
+                      const double *d, const double *w, double *rho0, double *e) {
+#if QRH_HAVE_LANES
+  const int isa = qrhi_lane_isa_best();
+#if defined(__x86_64__) || defined(__i386__)
+  if (isa == QRHI_ISA_AVX512) qrhi_mid_density_lanes_avx512(n, A, B, d, w, rho0, e);
+  else if (isa == QRHI_ISA_AVX2) qrhi_mid_density_lanes_avx2(n, A, B, d, w, rho0, e);
+  else
+#endif
+    qrhi_mid_density_lanes_sse2(n, A, B, d, w, rho0, e);
+#else
+  for (int k = 0; k < n; k++) {
+    double f[9];
+    for (int c = 0; c < 9; c++) f[c] = A[c] ? 0.5 * (A[c][k] + B[c][k]) : 0.0;
+    rho0[k] = d[k] * (f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) +
+                      f[2] * (f[3] * f[7] - f[4] * f[6]));
+    e[k] = w[k] / rho0[k];
+  }
+#endif
+}
+
 int qrh_eval_cauchy_soa(const qrh_material *m, int n, const double *F, int ldf, double *W,
                         double *sigma, int lds, int *status, qrh_error *err) {
   if (!m || !m->type)

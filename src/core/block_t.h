@@ -207,6 +207,43 @@ static int QFN(qrhi_stress_lanes)(const qrh_material *m, int n, const double *co
   return nredo;
 }
 
+/* rho0[k] = d[k] det((A + B) / 2) and e[k] = w[k] / rho0[k] for n points, A and B
+ * (row-major 3x3 components, NULL: the entry is 0) at A[c][k], B[c][k]: the reference
+ * density from the current density of the midstep configuration and the energy per unit
+ * mass (vumat.c). The same arithmetic in lanes and in the tail. */
+static void QFN(qrhi_mid_density_lanes)(int n, const double *const A[9], const double *const B[9],
+                                        const double *d, const double *w, double *rho0,
+                                        double *e) {
+  int k = 0;
+  for (; k + QRH_LANE_N <= n; k += QRH_LANE_N) {
+    QS f[9], a, b, dv;
+    for (int c = 0; c < 9; c++) {
+      if (!A[c]) {
+        f[c] = QFN(qrhi_lane_splat)(0.0);
+        continue;
+      }
+      memcpy(&a, A[c] + k, sizeof a);
+      memcpy(&b, B[c] + k, sizeof b);
+      f[c] = 0.5 * (a + b);
+    }
+    memcpy(&dv, d + k, sizeof dv);
+    const QS r = dv * (f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) +
+                       f[2] * (f[3] * f[7] - f[4] * f[6]));
+    memcpy(rho0 + k, &r, sizeof r);
+    QS wv;
+    memcpy(&wv, w + k, sizeof wv);
+    const QS ev = wv / r;
+    memcpy(e + k, &ev, sizeof ev);
+  }
+  for (; k < n; k++) {
+    double f[9];
+    for (int c = 0; c < 9; c++) f[c] = A[c] ? 0.5 * (A[c][k] + B[c][k]) : 0.0;
+    rho0[k] = d[k] * (f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) +
+                      f[2] * (f[3] * f[7] - f[4] * f[6]));
+    e[k] = w[k] / rho0[k];
+  }
+}
+
 /* Test hook (qrhi_lane_elem, block.c): the lane elementary functions on QRH_LANE_N values
  * (which: 0 log, 1 log1p, 2 cbrt, 3 exp, 4 expm1). */
 static void QFN(lane_elem)(int which, const double *x, double *y) {

@@ -93,6 +93,11 @@ int qrhi_model_has_lanes(const qrh_model_type *t);
 int qrhi_stress_block(const qrh_material *m, int isa, int n, const double *const F[9], int fs,
                       double *const sigma[6], int ss, double *W, int *status, qrh_error *err);
 
+/* rho0[k] = d[k] det((A + B) / 2), e[k] = w[k] / rho0[k], A, B row-major 3x3 components
+ * at A[c][k] (NULL: 0), lane-parallel (the VUMAT's reference density from the midstep
+ * configuration's, and the energy per unit mass). */
+void qrhi_mid_density(int n, const double *const A[9], const double *const B[9],
+                      const double *d, const double *w, double *rho0, double *e);
 /* Test hook: y[k] = f(x[k]) through the lane instance isa (which: 0 log, 1 log1p, 2 cbrt,
  * 3 exp, 4 expm1); -1 when isa is not supported. */
 int qrhi_lane_elem(int isa, int which, int n, const double *x, double *y);
