@@ -68,7 +68,9 @@ static void QFN(lane_frame)(const qrh_material *m, const QS F[9], QS Qg[9], QS r
     b |= j * j <= QRH_SINGULAR_TOL * QRH_SINGULAR_TOL * h2;
   }
   const QS rr[6] = {n1, n2, r33, r12, r13, r23};
-  for (int k = 0; k < 6; k++) r[k] = QFN(qrhi_lane_select)(b, k < 3 ? one : zero, rr[k]);
+  const int any_bad = QFN(qrhi_lane_any)(b); /* rare: sanitize only then */
+  for (int k = 0; k < 6; k++)
+    r[k] = any_bad ? QFN(qrhi_lane_select)(b, k < 3 ? one : zero, rr[k]) : rr[k];
   QS Q[9];
   for (int i = 0; i < 3; i++) {
     Q[3 * i + 0] = q1[i];
@@ -83,7 +85,8 @@ static void QFN(lane_frame)(const qrh_material *m, const QS F[9], QS Qg[9], QS r
   } else {
     for (int k = 0; k < 9; k++) Qg[k] = Q[k];
   }
-  for (int k = 0; k < 9; k++) Qg[k] = QFN(qrhi_lane_select)(b, k % 4 == 0 ? one : zero, Qg[k]);
+  if (any_bad)
+    for (int k = 0; k < 9; k++) Qg[k] = QFN(qrhi_lane_select)(b, k % 4 == 0 ? one : zero, Qg[k]);
   *bad |= b;
 }
 

@@ -93,9 +93,16 @@ QRH_LANE_INLINE QS QFN(qrhi_lane_expm1)(QS x) {
   return m;
 }
 
-/* QVEXP: n arguments (each a lane vector). */
+/* QVEXP: n arguments (each a lane vector); one range test for all of them on the fast
+ * path (the same values as n calls of qrhi_lane_exp_both). */
 QRH_LANE_INLINE void QFN(qrhi_lane_vexp)(int n, const QS *x, QS *e, QS *em1) {
-  for (int k = 0; k < n; k++) QFN(qrhi_lane_exp_both)(x[k], e + k, em1 + k);
+  QLI in = ~(QLI){0};
+  for (int k = 0; k < n; k++) in &= (x[k] >= -708.0) & (x[k] <= 709.0);
+  if (QFN(qrhi_lane_any)(~in)) {
+    for (int k = 0; k < n; k++) QFN(qrhi_lane_exp_both)(x[k], e + k, em1 + k);
+    return;
+  }
+  for (int k = 0; k < n; k++) QFN(qrhi_exp_kernel)(x[k], e + k, em1 + k);
 }
 
 /* qrhi_elem_log, qrhi_elem_log1p, qrhi_elem_cbrt (qrh_elem.h), lane by lane. */
