@@ -182,6 +182,12 @@ static int QFN(qrhi_stress_lanes)(const qrh_material *m, int n, const double *co
   for (int b0 = 0; b0 < n; b0 += QRH_LANE_N) {
     const int nl = n - b0 < QRH_LANE_N ? n - b0 : QRH_LANE_N;
     QS Fl[9], sl[6], wl;
+#if defined(__GNUC__)
+    /* nine (or six) short input streams restart at every block: the hardware prefetcher
+     * sees each too late, so ask for the lines 32 points ahead (no effect on results) */
+    if (fs == 1 && b0 + 32 < n)
+      for (int c = 0; c < 9; c++) __builtin_prefetch(F[c] + b0 + 32, 0, 3);
+#endif
     for (int c = 0; c < 9; c++) {
       if (fs == 1 && nl == QRH_LANE_N) {
         memcpy(&Fl[c], F[c] + b0, sizeof Fl[c]);
