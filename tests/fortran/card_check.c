@@ -106,14 +106,19 @@ int main(int argc, char **argv) {
   static const double unit[4] = {1e3, 1.0, 1e-3, 1e-6};
   int ncards = 0, nfields = 0, ninexact = 0;
   double worst_card = 0;
+  /* with --explicit --density RHO too: a brain-tissue density in the unit system of the
+   * moduli (kg/m^3 with Pa, t/mm^3 with MPa; kPa and GPa as mass units make them consistent) */
+  static const double density[4] = {1040.0, 1.04, 1.04e-9, 1.04e-12};
+  int nexplicit = 0;
   for (int im = 0; qrh_model_at(im); im++)
-    for (int u = 0; u < 4; u++) {
+    for (int u = 0; u < 8; u++) {
+      const int expl = u >= 4;
       const qrh_model_type *t = qrh_model_at(im);
       double p[QRH_MAX_PARAMS];
       char plist[QRH_MAX_PARAMS * 32] = "";
       for (int k = 0; k < qrh_model_nparam(t); k++) {
         const qrh_param_info *pi = qrh_model_param(t, k);
-        p[k] = pi->example * (strcmp(pi->unit, "kPa") == 0 ? unit[u] : 1.0);
+        p[k] = pi->example * (strcmp(pi->unit, "kPa") == 0 ? unit[u % 4] : 1.0);
         size_t l = strlen(plist);
         snprintf(plist + l, sizeof plist - l, "%s%.17g", k ? "," : "", p[k]);
       }
@@ -121,21 +126,37 @@ int main(int argc, char **argv) {
       double props[64];
       int np = 0, mode;
       if (qrh_material_setup(&mat, t, NULL, p, qrh_model_nparam(t), NULL) ||
-          qrh_umat_props_encode(&mat, 0, props, 64, &np, NULL))
+          qrh_umat_props_encode(&mat, expl ? QRH_UMAT_STRESS_ONLY : 0, props, 64, &np, NULL))
         return 1;
-      char cmd[8192], out[] = "/tmp/qrh_cardpXXXXXX";
-      int fo = mkstemp(out);
-      if (fo < 0) return 2;
-      close(fo);
+      char cmd[8192], out[] = "/tmp/qrh_cardpXXXXXX", dout[] = "/tmp/qrh_carddXXXXXX";
+      int fo = mkstemp(out), fd = mkstemp(dout);
+      if (fo < 0 || fd < 0) return 2;
+      close(fo), close(fd);
+      char eopt[64] = "";
+      if (expl) snprintf(eopt, sizeof eopt, " --explicit --density %.17g", density[u % 4]);
       snprintf(cmd, sizeof cmd,
-               "%s props --model %s --params %s --name @ABAQUS_QRHYPER | "
-               "awk '/^\\*USER MATERIAL/ {c = 1; next} c && /^\\*\\*/ {next} c && NF {print} "
+               "%s props --model %s --params %s --name @ABAQUS_QRHYPER%s | "
+               "awk '/^\\*DENSITY/ {getline; print > \"%s\"; next} "
+               "/^\\*USER MATERIAL/ {c = 1; next} c && /^\\*\\*/ {next} c && NF {print} "
                "c && /^\\*/ {exit}' | head -c 100000 > %s",
-               argv[2], qrh_model_name(t), plist, out);
+               argv[2], qrh_model_name(t), plist, eopt, dout, out);
       if (system(cmd) != 0) return 1;
       static double g[256];
       int k = read_back(argv[1], out, g, 256);
       remove(out);
+      if (expl) { /* the *DENSITY card, read like a constant */
+        double rho;
+        char buf[QRH_UMAT_FIELD_CHARS + 1];
+        double stated;
+        qrh_umat_format_constant(density[u % 4], buf, &stated);
+        if (read_back(argv[1], dout, &rho, 1) != 1 ||
+            !(fabs(rho - density[u % 4]) <= stated * (1 + 1e-12) * density[u % 4])) {
+          fprintf(stderr, "card_check: %s: *DENSITY %.17g not read back\n", qrh_model_name(t), density[u % 4]);
+          bad++;
+        }
+        nexplicit++;
+      }
+      remove(dout);
       /* the card may end with CalculiX's temperature line (0.) */
       if (k < np) {
         fprintf(stderr, "card_check: %s: %d values read, %d constants\n", qrh_model_name(t), k, np);
@@ -149,7 +170,7 @@ int main(int argc, char **argv) {
         const double err = props[j] == 0 ? fabs(g[j]) : fabs(g[j] - props[j]) / fabs(props[j]);
         if (!(err <= stated * (1 + 1e-12)) || (stated == 0 && g[j] != props[j])) {
           fprintf(stderr, "card_check: %s (unit x %g): PROPS(%d) = %.17g read back as %.17g\n",
-                  qrh_model_name(t), unit[u], j + 1, props[j], g[j]);
+                  qrh_model_name(t), unit[u % 4], j + 1, props[j], g[j]);
           bad++;
         }
         if (stated > 0) ninexact++;
@@ -161,9 +182,10 @@ int main(int argc, char **argv) {
       ncards++;
       nfields += np;
     }
-  printf("card_check: %d `qrhyper props` cards (%d models x Pa, kPa, MPa, GPa), %d constants "
-         "read back by F20.0 and decoded: %d exact, %d within the stated bound (worst %.2g)\n",
-         ncards, qrh_model_count(), nfields, nfields - ninexact, ninexact, worst_card);
+  printf("card_check: %d `qrhyper props` cards (%d models x Pa, kPa, MPa, GPa, implicit and "
+         "--explicit: %d *DENSITY cards), %d constants read back by F20.0 and decoded: %d exact, "
+         "%d within the stated bound (worst %.2g)\n",
+         ncards, qrh_model_count(), nexplicit, nfields, nfields - ninexact, ninexact, worst_card);
   if (bad) fprintf(stderr, "card_check: %d failures\n", bad);
   return bad ? 1 : 0;
 }
