@@ -1,0 +1,60 @@
+# verification/dealii/dealii.mk - qrhyper inside an MPI-distributed FE engine (issue 13;
+# README "Using qrhyper in an MPI finite-element code").
+#   make deps-dealii      install Debian's deal.II 9.4.1 (libdeal.ii-dev: MPI, p4est, Trilinos,
+#                         PETSc; 268 MB download, 1.85 GB on disk) when missing, as root,
+#                         without recommended packages
+#   make dealii           make install PREFIX=$(B)/dealii/prefix, then build
+#                         verification/dealii/qrhyper_dealii.cc with CMake (deal.II's config)
+#                         against that prefix's pkg-config file
+#   make check-dealii     run_dealii.py: the reference problem in deal.II at np 1, 2, 3 and in
+#                         CalculiX (UMAT and built-in NEO HOOKE), quadratic convergence, the
+#                         QR model with tilted axes, bad input
+#   make dealii-scaling   the timing split on a DEALII_SCALING_N^3 mesh for np DEALII_SCALING_NP
+# check-dealii is part of `make check` unless DEALII=0 (`make check DEALII=0` neither installs
+# deal.II nor runs it); it is never run under SAN=1 (the driver is not built with ASan).
+DEALII ?= 1
+DEALII_PACKAGES := libdeal.ii-dev cmake mpi-default-bin python3
+DEALII_DIR := $(B)/dealii
+DEALII_PREFIX := $(abspath $(DEALII_DIR)/prefix)
+DEALII_EXE := $(DEALII_DIR)/build/qrhyper_dealii
+DEALII_SCALING_N ?= 24
+DEALII_SCALING_NP ?= 1,2
+ifeq ($(DEALII),1)
+  ifneq ($(SAN),1)
+    CHECK_TARGETS += check-dealii
+  endif
+endif
+
+.PHONY: deps-dealii dealii check-dealii dealii-scaling
+deps-dealii:
+	@missing=""; for p in $(DEALII_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "make deps-dealii: installing Debian packages (deal.II: about 268 MB to download):$$missing"; \
+	    (apt-get update -qq || true) && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	      --no-install-recommends $$missing >/dev/null; \
+	  else echo "make deps-dealii: missing Debian packages (run as root or install):$$missing"; exit 1; fi; \
+	fi
+
+dealii: $(DEALII_EXE)
+$(DEALII_EXE): verification/dealii/qrhyper_dealii.cc verification/dealii/CMakeLists.txt \
+    $(STATIC) $(SHARED) $(CLI) include/qrhyper/qrhyper.h src/qrhyper.pc.in | deps-dealii
+	@rm -rf $(DEALII_PREFIX)
+	@$(MAKE) --no-print-directory install PREFIX=$(DEALII_PREFIX) >/dev/null
+	@mkdir -p $(DEALII_DIR)
+	PKG_CONFIG_PATH=$(DEALII_PREFIX)/lib/pkgconfig cmake -S verification/dealii \
+	  -B $(DEALII_DIR)/build -DCMAKE_BUILD_TYPE=Release > $(DEALII_DIR)/cmake.log
+	cmake --build $(DEALII_DIR)/build -j2
+	@ldd $@ | grep -q "$(DEALII_PREFIX)/lib/$(SONAME)" || \
+	  { echo "dealii: $@ is not linked against $(DEALII_PREFIX)/lib/$(SONAME)"; exit 1; }
+	@touch $@
+
+check-dealii: $(DEALII_EXE) ccx $(SHARED) $(CLI)
+	python3 verification/dealii/run_dealii.py --exe $(DEALII_EXE) --ccx $(CCX) --lib $(B) \
+	  --cli $(CLI) --work $(DEALII_DIR)/run
+
+dealii-scaling: $(DEALII_EXE)
+	python3 verification/dealii/run_dealii.py --scaling --exe $(DEALII_EXE) \
+	  --work $(DEALII_DIR)/scaling --n $(DEALII_SCALING_N) --np $(DEALII_SCALING_NP)
