@@ -61,6 +61,8 @@
 #include <Epetra_MultiVector.h>
 #include <Teuchos_ParameterList.hpp>
 
+#include <sys/resource.h>
+
 #include <qrhyper/qrhyper.h>
 
 #include <algorithm>
@@ -276,7 +278,7 @@ inline double seconds_since(Clock::time_point t0) {
 }
 
 struct Timings {
-  double setup = 0, assembly = 0, material = 0, amg_setup = 0, cg = 0, total = 0;
+  double setup = 0, assembly = 0, material = 0, scatter = 0, amg_setup = 0, cg = 0, total = 0;
   unsigned long material_calls = 0, assemblies = 0, solves = 0, cg_iterations = 0;
 };
 
@@ -408,6 +410,7 @@ bool Solver::assemble(bool want_system) {
   std::vector<std::array<double, 36>> D(nq);
   std::vector<Tensor<2, dim>> F(nq);
   std::vector<std::array<double, 6>> B(nd), DB(nd);
+  std::vector<std::array<double, dim>> G(nd); // Grad N_k at the current point
   bool failed = false;
   qrh_error err;
   err.code = 0;
@@ -462,7 +465,9 @@ bool Solver::assemble(bool want_system) {
       // B_k: the Lagrange strain variation of shape function k in Voigt order with
       // engineering shears, dE = sym(F^T dF), dF = e_i (x) Grad N
       for (unsigned int k = 0; k < nd; ++k) {
-        const Tensor<1, dim> g = fv.shape_grad(k, q);
+        const Tensor<1, dim> &gt = fv.shape_grad(k, q);
+        for (unsigned int d = 0; d < dim; ++d) G[k][d] = gt[d];
+        const double *g = G[k].data();
         const unsigned int i = comp[k];
         std::array<double, 6> &b = B[k];
         b[0] = Fq[i][0] * g[0];
@@ -478,31 +483,39 @@ bool Solver::assemble(bool want_system) {
           for (int I = 0; I < 6; ++I) {
             double v = 0;
             for (int J = 0; J < 6; ++J) v += D[q][6 * I + J] * b[J];
-            DB[k][I] = v;
+            DB[k][I] = v * jxw;
           }
       }
       if (!want_system) continue;
+      // upper triangle (l >= k) of the symmetric element tangent: the material part
+      // B_l . D B_k and, for equal components, the geometric part Grad N_k . S Grad N_l
       for (unsigned int k = 0; k < nd; ++k) {
-        const Tensor<1, dim> gk = fv.shape_grad(k, q);
+        const double *gk = G[k].data();
         double SGk[3];
-        for (int a = 0; a < 3; ++a) SGk[a] = Sm[a][0] * gk[0] + Sm[a][1] * gk[1] + Sm[a][2] * gk[2];
-        for (unsigned int l = 0; l < nd; ++l) {
-          double v = 0;
-          for (int I = 0; I < 6; ++I) v += B[l][I] * DB[k][I]; // material part B^T D B
-          if (opt.geometric && comp[k] == comp[l]) {              // geometric part
-            const Tensor<1, dim> gl = fv.shape_grad(l, q);
-            v += SGk[0] * gl[0] + SGk[1] * gl[1] + SGk[2] * gl[2];
-          }
-          ke(k, l) += v * jxw;
+        for (int a = 0; a < 3; ++a)
+          SGk[a] = jxw * (Sm[a][0] * gk[0] + Sm[a][1] * gk[1] + Sm[a][2] * gk[2]);
+        const double *dbk = DB[k].data();
+        for (unsigned int l = k; l < nd; ++l) {
+          const double *bl = B[l].data();
+          double v = bl[0] * dbk[0] + bl[1] * dbk[1] + bl[2] * dbk[2] + bl[3] * dbk[3] +
+                     bl[4] * dbk[4] + bl[5] * dbk[5];
+          if (opt.geometric && comp[k] == comp[l])
+            v += SGk[0] * G[l][0] + SGk[1] * G[l][1] + SGk[2] * G[l][2];
+          ke(k, l) += v;
         }
       }
     }
+    if (want_system)
+      for (unsigned int k = 0; k < nd; ++k)
+        for (unsigned int l = 0; l < k; ++l) ke(k, l) = ke(l, k);
+    const auto ts = Clock::now();
     cell->get_dof_indices(idx);
     f_int.add(idx, fe_f);
     if (want_system) {
       for (unsigned int k = 0; k < nd; ++k) fe_rhs[k] = -fe_f[k];
       cons.distribute_local_to_global(ke, fe_rhs, idx, K, rhs);
     }
+    tm.scatter += seconds_since(ts);
   }
   // every rank takes part in the collective compress calls, failed or not
   f_int.compress(VectorOperation::add);
@@ -709,13 +722,17 @@ int Solver::run() {
   // assembly is the converged state's)
   const std::array<double, 3> rf = reaction_top();
   tm.total = seconds_since(t_start);
-  const double tmax[6] = {Utilities::MPI::max(tm.setup, comm), Utilities::MPI::max(tm.assembly, comm),
+  const double tmax[7] = {Utilities::MPI::max(tm.setup, comm), Utilities::MPI::max(tm.assembly, comm),
                           Utilities::MPI::max(tm.material, comm), Utilities::MPI::max(tm.amg_setup, comm),
-                          Utilities::MPI::max(tm.cg, comm), Utilities::MPI::max(tm.total, comm)};
+                          Utilities::MPI::max(tm.cg, comm), Utilities::MPI::max(tm.total, comm),
+                          Utilities::MPI::max(tm.scatter, comm)};
   const double mat_sum = Utilities::MPI::sum(tm.material, comm);
   const double asm_sum = Utilities::MPI::sum(tm.assembly, comm);
   const double sol_sum = Utilities::MPI::sum(tm.amg_setup + tm.cg, comm);
   const unsigned long calls = Utilities::MPI::sum(tm.material_calls, comm);
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  const double rss_mb = Utilities::MPI::max(static_cast<double>(ru.ru_maxrss) / 1024.0, comm);
   if (rank == 0) {
     out << "NEWTON its=";
     for (size_t k = 0; k < its.size(); ++k) out << (k ? "," : "") << its[k];
@@ -725,12 +742,14 @@ int Solver::run() {
         << std::setprecision(4);
     out << "TIMING np=" << nranks << " dofs=" << dofs.n_dofs() << " cells=" << tria.n_global_active_cells()
         << " setup=" << tmax[0] << " assembly=" << tmax[1] << " material=" << tmax[2]
+        << " scatter=" << tmax[6]
         << " amg_setup=" << tmax[3] << " cg=" << tmax[4] << " total=" << tmax[5]
         << " assemblies=" << tm.assemblies << " solves=" << tm.solves
         << " cg_iterations=" << tm.cg_iterations << " material_calls=" << calls
         << " material_share_of_assembly=" << mat_sum / asm_sum
         << " material_share_of_assembly_plus_solve=" << mat_sum / (asm_sum + sol_sum)
-        << " ns_per_material_call=" << 1e9 * mat_sum / static_cast<double>(calls) << "\n";
+        << " ns_per_material_call=" << 1e9 * mat_sum / static_cast<double>(calls)
+        << " max_rss_mb_per_rank=" << rss_mb << "\n";
   }
   return 0;
 }

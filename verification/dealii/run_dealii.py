@@ -411,7 +411,8 @@ def scaling(args):
               f"material_share_assembly_solve={t['material'] / (t['assembly'] + solve):.3f} "
               f"assembly_per_cell_us={1e6 * t['assembly'] * np_ / per / t['cells']:.2f} "
               f"material_per_call_ns={t['ns_per_material_call']:.0f} "
-              f"solve_per_newton_s={solve / t['solves']:.3f}", flush=True)
+              f"solve_per_newton_s={solve / t['solves']:.3f} "
+              f"max_rss_mb_per_rank={t['max_rss_mb_per_rank']:.0f}", flush=True)
 
 
 def main():
