@@ -9,7 +9,9 @@
 #   make check-dealii     run_dealii.py: the reference problem in deal.II at np 1, 2, 3 and in
 #                         CalculiX (UMAT and built-in NEO HOOKE), quadratic convergence, the
 #                         QR model with tilted axes, bad input
-#   make dealii-scaling   the timing split on a DEALII_SCALING_N^3 mesh for np DEALII_SCALING_NP
+#   make dealii-scaling   the timing split on a DEALII_SCALING_N^3 mesh (24) for np
+#                         DEALII_SCALING_NP (1,2), DEALII_SCALING_STEPS load steps (10), the
+#                         np values interleaved DEALII_SCALING_ROUNDS times (1), medians
 # check-dealii is part of `make check` unless DEALII=0 (`make check DEALII=0` neither installs
 # deal.II nor runs it); it is never run under SAN=1 (the driver is not built with ASan).
 DEALII ?= 1
@@ -19,6 +21,8 @@ DEALII_PREFIX := $(abspath $(DEALII_DIR)/prefix)
 DEALII_EXE := $(DEALII_DIR)/build/qrhyper_dealii
 DEALII_SCALING_N ?= 24
 DEALII_SCALING_NP ?= 1,2
+DEALII_SCALING_STEPS ?= 10
+DEALII_SCALING_ROUNDS ?= 1
 ifeq ($(DEALII),1)
   ifneq ($(SAN),1)
     CHECK_TARGETS += check-dealii
@@ -57,4 +61,5 @@ check-dealii: $(DEALII_EXE) ccx $(SHARED) $(CLI)
 
 dealii-scaling: $(DEALII_EXE)
 	python3 verification/dealii/run_dealii.py --scaling --exe $(DEALII_EXE) \
-	  --work $(DEALII_DIR)/scaling --n $(DEALII_SCALING_N) --np $(DEALII_SCALING_NP)
+	  --work $(DEALII_DIR)/scaling --n $(DEALII_SCALING_N) --np $(DEALII_SCALING_NP) \
+	  --steps $(DEALII_SCALING_STEPS) --rounds $(DEALII_SCALING_ROUNDS)

@@ -29,7 +29,8 @@
 // (relative residuals), then
 //   NEWTON its=n1,n2,...
 //   RF top fx=... fy=... fz=...        (total reaction force on the face z = 1)
-//   TIMING ...                          (seconds; max over ranks)
+//   TIMING ...                          (wall seconds, max over ranks; cpu_*_sum: thread
+//                                        CPU seconds summed over ranks)
 // Exit status: 0 converged, 1 failed (message on stderr), 2 bad command line.
 
 #include <deal.II/base/index_set.h>
@@ -62,6 +63,7 @@
 #include <Teuchos_ParameterList.hpp>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <qrhyper/qrhyper.h>
 
@@ -276,9 +278,17 @@ using Clock = std::chrono::steady_clock;
 inline double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+// CPU time of the calling thread: the work a phase costs, also when the machine is shared
+// (wall time then includes the time the rank waits for a core)
+inline double thread_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Timings {
   double setup = 0, assembly = 0, material = 0, scatter = 0, amg_setup = 0, cg = 0, total = 0;
+  double cpu_assembly = 0, cpu_amg_setup = 0, cpu_cg = 0; // thread CPU seconds
   unsigned long material_calls = 0, assemblies = 0, solves = 0, cg_iterations = 0;
 };
 
@@ -396,6 +406,7 @@ void Solver::make_constraints(double t, const TrilinosWrappers::MPI::Vector &u_o
 
 bool Solver::assemble(bool want_system) {
   const auto t0 = Clock::now();
+  const double c0 = thread_cpu_seconds();
   FEValues<dim> fv(fe, quad, update_gradients | update_JxW_values);
   const unsigned int nd = fe.n_dofs_per_cell(), nq = quad.size();
   FullMatrix<double> ke(nd, nd);
@@ -524,6 +535,7 @@ bool Solver::assemble(bool want_system) {
     rhs.compress(VectorOperation::add);
   }
   tm.assembly += seconds_since(t0);
+  tm.cpu_assembly += thread_cpu_seconds() - c0;
   ++tm.assemblies;
 
   // failure anywhere: the lowest failing rank's message goes to rank 0
@@ -538,6 +550,7 @@ bool Solver::assemble(bool want_system) {
 
 unsigned int Solver::solve_linear() {
   auto t0 = Clock::now();
+  double c0 = thread_cpu_seconds();
   TrilinosWrappers::PreconditionAMG amg;
   TrilinosWrappers::PreconditionAMG::AdditionalData ad;
   ad.elliptic = true;
@@ -570,7 +583,9 @@ unsigned int Solver::solve_linear() {
     amg.initialize(K, pl);
   }
   tm.amg_setup += seconds_since(t0);
+  tm.cpu_amg_setup += thread_cpu_seconds() - c0;
   t0 = Clock::now();
+  c0 = thread_cpu_seconds();
   const double tol = opt.lin_rtol * rhs.l2_norm();
   SolverControl control(opt.lin_maxit, tol, false, false);
   TrilinosWrappers::SolverCG cg(control);
@@ -578,6 +593,7 @@ unsigned int Solver::solve_linear() {
   if (tol > 0) cg.solve(K, du, rhs, amg); // throws on breakdown or no convergence
   cons.distribute(du);                    // the Dirichlet increments
   tm.cg += seconds_since(t0);
+  tm.cpu_cg += thread_cpu_seconds() - c0;
   ++tm.solves;
   const unsigned int n_it = tol > 0 ? control.last_step() : 0;
   tm.cg_iterations += n_it;
@@ -730,6 +746,9 @@ int Solver::run() {
   const double asm_sum = Utilities::MPI::sum(tm.assembly, comm);
   const double sol_sum = Utilities::MPI::sum(tm.amg_setup + tm.cg, comm);
   const unsigned long calls = Utilities::MPI::sum(tm.material_calls, comm);
+  const double cpu_sum[3] = {Utilities::MPI::sum(tm.cpu_assembly, comm),
+                             Utilities::MPI::sum(tm.cpu_amg_setup, comm),
+                             Utilities::MPI::sum(tm.cpu_cg, comm)};
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   const double rss_mb = Utilities::MPI::max(static_cast<double>(ru.ru_maxrss) / 1024.0, comm);
@@ -749,7 +768,8 @@ int Solver::run() {
         << " material_share_of_assembly=" << mat_sum / asm_sum
         << " material_share_of_assembly_plus_solve=" << mat_sum / (asm_sum + sol_sum)
         << " ns_per_material_call=" << 1e9 * mat_sum / static_cast<double>(calls)
-        << " max_rss_mb_per_rank=" << rss_mb << "\n";
+        << " max_rss_mb_per_rank=" << rss_mb << " cpu_assembly_sum=" << cpu_sum[0]
+        << " cpu_amg_setup_sum=" << cpu_sum[1] << " cpu_cg_sum=" << cpu_sum[2] << "\n";
   }
   return 0;
 }

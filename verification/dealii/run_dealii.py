@@ -43,13 +43,15 @@ under mpirun -np 1, 2 and 3 (--oversubscribe) and in CalculiX 2.20 with the qrhy
   bad input            unknown model, parameter out of range, bad option: exit 2 with a
                        one-line message; an inverted element (det F <= 0, which
                        qrh_eval_pk2 cannot see in C): cut-backs, then exit 1 with a message
-With --scaling: the timing split (assembly, material evaluation, AMG setup, CG) of the
-reference load on an n^3 mesh for each np, printed as MEASURED lines (no assertion).
+With --scaling: the timing split (assembly, material evaluation, scatter into the matrix,
+AMG setup, CG) of the reference load (--steps load steps) on an n^3 mesh for each np, the np
+values interleaved --rounds times, medians printed as MEASURED lines (no timing assertion).
 """
 import argparse
 import math
 import os
 import re
+import statistics
 import subprocess
 import sys
 import time
@@ -391,27 +393,41 @@ def main_checks(args):
 
 
 def scaling(args):
+    """np values interleaved, --rounds times; per-run lines and the medians per np."""
     os.makedirs(args.work, exist_ok=True)
     base = ["--model", "qr-neo-hookean", "--params", f"{MU!r},{KAPPA!r}", "--n", str(args.n),
-            "--steps", str(STEPS), "--disp", ",".join(repr(v) for v in DISP)]
-    for np_ in [int(v) for v in args.np.split(",")]:
-        r = run_dealii(args, np_, base, f"scaling_n{args.n}_np{np_}")
-        converged(f"scaling n={args.n} np {np_}", r)
-        t = r["timing"]
-        if not t:
+            "--steps", str(args.steps), "--disp", ",".join(repr(v) for v in DISP), "--quiet"]
+    nps = [int(v) for v in args.np.split(",")]
+    runs = {np_: [] for np_ in nps}
+    for rnd in range(args.rounds):
+        for np_ in nps:
+            r = run_dealii(args, np_, base, f"scaling_n{args.n}_np{np_}_r{rnd}")
+            converged(f"scaling n={args.n} np {np_} round {rnd + 1}", r, args.steps)
+            if r["timing"]:
+                runs[np_].append(r)
+    keys = ("total", "assembly", "material", "scatter", "amg_setup", "cg", "cpu_assembly_sum",
+            "cpu_amg_setup_sum", "cpu_cg_sum")
+    for np_ in nps:
+        if not runs[np_]:
             continue
-        solve = t["amg_setup"] + t["cg"]
-        per = t["assemblies"]
-        print(f"MEASURED scaling n={args.n} np={np_} dofs={int(t['dofs'])} cells={int(t['cells'])} "
-              f"wall={r['wall']:.2f} total={t['total']:.3f} assembly={t['assembly']:.3f} "
-              f"material={t['material']:.3f} amg_setup={t['amg_setup']:.3f} cg={t['cg']:.3f} "
-              f"assemblies={int(per)} solves={int(t['solves'])} "
-              f"cg_iterations={int(t['cg_iterations'])} "
-              f"material_share_assembly={t['material'] / t['assembly']:.3f} "
-              f"material_share_assembly_solve={t['material'] / (t['assembly'] + solve):.3f} "
-              f"assembly_per_cell_us={1e6 * t['assembly'] * np_ / per / t['cells']:.2f} "
-              f"material_per_call_ns={t['ns_per_material_call']:.0f} "
-              f"solve_per_newton_s={solve / t['solves']:.3f} "
+        med = lambda k: statistics.median(r["timing"][k] for r in runs[np_])
+        t = runs[np_][0]["timing"]
+        m = {k: med(k) for k in keys}
+        wall = statistics.median(r["wall"] for r in runs[np_])
+        solve = m["amg_setup"] + m["cg"]
+        nsol, nasm, cells = t["solves"], t["assemblies"], t["cells"]
+        print(f"MEASURED scaling n={args.n} np={np_} steps={args.steps} rounds={len(runs[np_])} "
+              f"(medians) dofs={int(t['dofs'])} cells={int(cells)} newton_iterations={int(nsol)} "
+              f"wall={wall:.2f} " + " ".join(f"{k}={m[k]:.3f}" for k in keys) +
+              f" cg_iterations={int(t['cg_iterations'])} "
+              f"material_share_assembly={m['material'] / m['assembly']:.3f} "
+              f"material_share_assembly_solve={m['material'] / (m['assembly'] + solve):.3f} "
+              f"assembly_per_newton_s={m['assembly'] / nasm:.3f} "
+              f"solve_per_newton_s={solve / nsol:.3f} "
+              f"cpu_us_per_cell_assembly={1e6 * m['cpu_assembly_sum'] / nasm / cells:.2f} "
+              f"wall_us_per_cell_material={1e6 * m['material'] * np_ / nasm / cells:.2f} "
+              f"cpu_us_per_dof_solve="
+              f"{1e6 * (m['cpu_amg_setup_sum'] + m['cpu_cg_sum']) / nsol / t['dofs']:.2f} "
               f"max_rss_mb_per_rank={t['max_rss_mb_per_rank']:.0f}", flush=True)
 
 
@@ -426,6 +442,8 @@ def main():
     ap.add_argument("--scaling", action="store_true")
     ap.add_argument("--n", type=int, default=24)
     ap.add_argument("--np", default="1,2")
+    ap.add_argument("--steps", type=int, default=STEPS)
+    ap.add_argument("--rounds", type=int, default=1)
     args = ap.parse_args()
     t0 = time.perf_counter()
     if args.scaling:
