@@ -22,11 +22,14 @@
 // Newton correction carries the remaining Dirichlet increment as an inhomogeneous
 // constraint. Convergence: ||r||_inf over the free degrees of freedom <= rtol *
 // ||f_int||_inf over all degrees of freedom (the largest nodal force, reactions included),
-// after at least one correction. A failed material evaluation (J <= 0, energy undefined)
-// or a Newton iteration that does not converge halves the step (up to --max-cutbacks).
+// after at least one correction. A failed point (det F <= 0, which the driver checks since
+// qrh_eval_pk2 sees only C; any qrh_eval_pk2 error), a linear-solver failure or a Newton
+// iteration that does not converge halves the step (up to --max-cutbacks).
 //
-// Output (rank 0): per step one line "step K t=T iterations N residuals r0 r1 ..."
-// (relative residuals), then
+// Output (rank 0): per step one line
+//   step K t=T iterations N res_rel=... res_abs=... du_max=... cg=...
+// (relative and absolute residuals before the first and after every correction, the
+// corrections max |du| over the free dofs, the CG iterations of every solve), then
 //   NEWTON its=n1,n2,...
 //   RF top fx=... fy=... fz=...        (total reaction force on the face z = 1)
 //   TIMING ...                          (wall seconds, max over ranks; cpu_*_sum: thread
@@ -301,10 +304,10 @@ private:
   void setup();
   // Dirichlet constraints for the correction: du = g(t) - u on the fixed and moved faces.
   void make_constraints(double t, const TrilinosWrappers::MPI::Vector &u_owned);
-  // Assemble at the ghosted state u_ghost: tangent and right-hand side -f_int (with the
-  // constraints) when want_system, always the unconstrained f_int. Returns false on a
-  // material failure anywhere (message in fail_msg on rank 0).
-  bool assemble(bool want_system);
+  // Assemble at the ghosted state u_ghost: the tangent K and the right-hand side -f_int
+  // with the constraints, and the unconstrained f_int (residual norms, reaction force).
+  // Returns false on a failed point anywhere (message in fail_msg on rank 0).
+  bool assemble();
   unsigned int solve_linear();
   void residual_norms(double &res_free, double &scale) const;
   double correction_norm() const; // max |du| over the free dofs
@@ -404,7 +407,7 @@ void Solver::make_constraints(double t, const TrilinosWrappers::MPI::Vector &u_o
   cons.close();
 }
 
-bool Solver::assemble(bool want_system) {
+bool Solver::assemble() {
   const auto t0 = Clock::now();
   const double c0 = thread_cpu_seconds();
   FEValues<dim> fv(fe, quad, update_gradients | update_JxW_values);
@@ -428,10 +431,8 @@ bool Solver::assemble(bool want_system) {
   err.msg[0] = '\0';
   std::string local_fail;
 
-  if (want_system) {
-    K = 0;
-    rhs = 0;
-  }
+  K = 0;
+  rhs = 0;
   f_int = 0;
   for (const auto &cell : dofs.active_cell_iterators()) {
     if (!cell->is_locally_owned() || failed) continue;
@@ -490,14 +491,12 @@ bool Solver::assemble(bool want_system) {
         double fk = 0;
         for (int I = 0; I < 6; ++I) fk += s[I] * b[I];
         fe_f[k] += fk * jxw; // f_int = int S : dE
-        if (want_system)
-          for (int I = 0; I < 6; ++I) {
-            double v = 0;
-            for (int J = 0; J < 6; ++J) v += D[q][6 * I + J] * b[J];
-            DB[k][I] = v * jxw;
-          }
+        for (int I = 0; I < 6; ++I) {
+          double v = 0;
+          for (int J = 0; J < 6; ++J) v += D[q][6 * I + J] * b[J];
+          DB[k][I] = v * jxw;
+        }
       }
-      if (!want_system) continue;
       // upper triangle (l >= k) of the symmetric element tangent: the material part
       // B_l . D B_k and, for equal components, the geometric part Grad N_k . S Grad N_l
       for (unsigned int k = 0; k < nd; ++k) {
@@ -516,24 +515,19 @@ bool Solver::assemble(bool want_system) {
         }
       }
     }
-    if (want_system)
-      for (unsigned int k = 0; k < nd; ++k)
-        for (unsigned int l = 0; l < k; ++l) ke(k, l) = ke(l, k);
+    for (unsigned int k = 0; k < nd; ++k)
+      for (unsigned int l = 0; l < k; ++l) ke(k, l) = ke(l, k);
     const auto ts = Clock::now();
     cell->get_dof_indices(idx);
     f_int.add(idx, fe_f);
-    if (want_system) {
-      for (unsigned int k = 0; k < nd; ++k) fe_rhs[k] = -fe_f[k];
-      cons.distribute_local_to_global(ke, fe_rhs, idx, K, rhs);
-    }
+    for (unsigned int k = 0; k < nd; ++k) fe_rhs[k] = -fe_f[k];
+    cons.distribute_local_to_global(ke, fe_rhs, idx, K, rhs);
     tm.scatter += seconds_since(ts);
   }
   // every rank takes part in the collective compress calls, failed or not
   f_int.compress(VectorOperation::add);
-  if (want_system) {
-    K.compress(VectorOperation::add);
-    rhs.compress(VectorOperation::add);
-  }
+  K.compress(VectorOperation::add);
+  rhs.compress(VectorOperation::add);
   tm.assembly += seconds_since(t0);
   tm.cpu_assembly += thread_cpu_seconds() - c0;
   ++tm.assemblies;
@@ -666,7 +660,7 @@ int Solver::run() {
     std::vector<unsigned int> lin_its;
     for (;;) {
       make_constraints(t_new, u); // also refreshes u_ghost = u
-      if (!assemble(true)) {
+      if (!assemble()) {
         why = "material evaluation failed: " + fail_msg;
         break;
       }
