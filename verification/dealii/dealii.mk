@@ -39,7 +39,7 @@ deps-dealii:
 	    echo "make deps-dealii: installing Debian packages (deal.II: about 268 MB to download):$$missing"; \
 	    (apt-get update -qq || true) && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
 	      --no-install-recommends $$missing >/dev/null; \
-	  else echo "make deps-dealii: missing Debian packages (run as root or install):$$missing"; exit 1; fi; \
+	  else echo "make deps-dealii: missing Debian packages (run as root or install; make check DEALII=0 skips the deal.II checks):$$missing"; exit 1; fi; \
 	fi
 
 dealii: $(DEALII_EXE)
