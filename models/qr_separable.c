@@ -182,7 +182,7 @@ QRSF_INLINE int QFN(qrsf_terms)(const QS *p, const QS e[3], const QS g[3], int t
     for (int i = 0; i < 3; i++) x[nx++] = p[QRSF_ALPHA(k)] * e[i];
   if (sexp)
     for (int c = 0; c < 3; c++) x[nx++] = p[s0 + (per_comp ? c * ns : 0) + 1] * g[c] * g[c];
-  QVEXP(nx, x, ex, em1);
+  if (nx > 0) QVEXP(nx, x, ex, em1); /* nx = 0: the log-quadratic form with polynomial shears */
   for (int i = 0; i < 3; i++) {
     QS df = {0}, d2f = {0};
     if (nt == 0) {

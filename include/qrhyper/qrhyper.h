@@ -272,7 +272,7 @@ int qrh_eval_cauchy(const qrh_material *m, const double F[9], double *W, double 
  * n x 36 (NULL: stress only). Stops at the first error and returns it with *ifail = its
  * index (n when all succeeded); points before it are filled. Stress only (ddsdde NULL)
  * goes through the batched kernel of qrh_eval_cauchy_soa: then every point is filled (a
- * failing one with zeros) and the results agree with qrh_eval_cauchy to a few ulp. */
+ * failing one with zeros) and the results equal qrh_eval_cauchy's bit for bit. */
 int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *W,
                          double *sigma, double *ddsdde, int *ifail, qrh_error *err);
 
@@ -284,8 +284,9 @@ int qrh_eval_cauchy_many(const qrh_material *m, int n, const double *F, double *
  * first failing point. The QR-separable and QR-direct models (qr-separable*,
  * qr-neo-hookean) are evaluated 8 points per SIMD block (AVX-512, AVX2 or SSE2, chosen at
  * run time; the three give bit-identical results, identical across runs, threads and block
- * sizes) and agree with qrh_eval_cauchy to a few ulp (the elementary functions differ);
- * other models loop over qrh_eval_cauchy. No heap; reentrant. */
+ * sizes) and equal to qrh_eval_cauchy bit for bit (the scalar path uses the same
+ * log, log1p and cbrt, THEORY.md section 9); other models loop over qrh_eval_cauchy. No
+ * heap; reentrant. */
 int qrh_eval_cauchy_soa(const qrh_material *m, int n, const double *F, int ldf, double *W,
                         double *sigma, int lds, int *status, qrh_error *err);
 
@@ -297,7 +298,9 @@ int qrh_eval_many(const qrh_material *m, int n, const double *F, unsigned want,
 /* The total-Lagrangian point (CalculiX's @ABAQUS_ interface, TL codes): from the right
  * Cauchy-Green tensor C (Voigt c[6], global frame) the 2nd Piola-Kirchhoff stress S[6]
  * and, when dSdE is non-NULL, dS/dE; W may be NULL. Errors: NONFINITE, DOMAIN (C not
- * positive definite, energy undefined, overflow). */
+ * positive definite, energy undefined, overflow). C = F^T F carries no orientation: an
+ * inverted point (det F < 0) has a positive definite C and is evaluated as if det F > 0;
+ * a caller that has F must check det F > 0 itself (verification/dealii does). */
 int qrh_eval_pk2(const qrh_material *m, const double c[6], double *W, double S[6],
                  double dSdE[36], qrh_error *err);
 

@@ -11,8 +11,9 @@
  * type, by the callers. Right shifts are logical (QE_U: the vector units of AVX2 and SSE2
  * have no 64-bit arithmetic shift). */
 
-/* exp: e = e^v, em1 = e^v - 1 for v in [-708, 709], qrh_vexp.h's algorithm (Cody-Waite
- * reduction, degree-13 Estrin polynomial, 2^n from the bits; 1.0 / 2.1 ulp there). */
+/* exp: e = e^v, em1 = e^v - 1 for v in [-708, 709]: Cody-Waite reduction, degree-13
+ * Estrin polynomial, 2^n from the bits; 1.0 / 2.1 ulp there (derivation and measurement in
+ * qrh_vexp.h, whose qrhi_vexp2 is this kernel on two lanes). */
 static inline void QE_FN(qrhi_exp_kernel)(QE_T v, QE_T *e, QE_T *em1) {
   const double shifter = 0x1.8p52;
   const QE_T t = v * 0x1.71547652b82fep0 + shifter;

@@ -3,9 +3,8 @@
  * qrh_lane_begin.h; no include guard). GCC/clang vector extensions; the square root is the
  * one intrinsic per instruction set (IEEE sqrt, correctly rounded everywhere).
  * exp, expm1, log, log1p and cbrt are the kernels of qrh_elem_t.h, the same source as the
- * scalar pipeline's (qrh_elem.h; exp also equals qrh_vexp.h's qrhi_vexp2 operation for
- * operation): a lane returns exactly what the scalar function returns (tested in
- * tests/test_core_lanes.c). Arguments outside the fast range (exp: [-708, 709] or NaN;
+ * scalar pipeline's (qrh_elem.h, and qrh_vexp.h's qrhi_vexp2 for exp): a lane returns
+ * exactly what the scalar function returns (tested in tests/test_core_block.c). Arguments outside the fast range (exp: [-708, 709] or NaN;
  * log, cbrt: not a positive normal number; log1p: outside (-1, 1e300)) take libm lane by
  * lane, as the scalar functions do, so overflow, NaN and zero keep libm's results. */
 #ifndef QRH_LANE_PASS

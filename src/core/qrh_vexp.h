@@ -27,6 +27,23 @@
 #if defined(__GNUC__) || defined(__clang__)
 typedef double qrhi_v2d __attribute__((vector_size(16)));
 typedef int64_t qrhi_v2i __attribute__((vector_size(16)));
+typedef uint64_t qrhi_v2u __attribute__((vector_size(16)));
+
+/* the kernels of qrh_elem_t.h for two lanes (the same source as the scalar log/cbrt and
+ * the batched kernel's lanes, so the three agree operation for operation) */
+#define QE_T qrhi_v2d
+#define QE_I qrhi_v2i
+#define QE_U qrhi_v2u
+#define QE_BITS(x) ((qrhi_v2i)(x))
+#define QE_REAL(i) ((qrhi_v2d)(i))
+#define QE_FN(name) name##_v2
+#include "qrh_elem_t.h"
+#undef QE_T
+#undef QE_I
+#undef QE_U
+#undef QE_BITS
+#undef QE_REAL
+#undef QE_FN
 
 /* e = e^x, em1 = e^x - 1 for x[0], x[1]. */
 static inline void qrhi_vexp2(const double x[2], double e[2], double em1[2]) {
@@ -35,32 +52,8 @@ static inline void qrhi_vexp2(const double x[2], double e[2], double em1[2]) {
     return;
   }
   const qrhi_v2d v = {x[0], x[1]};
-  const double shifter = 0x1.8p52; /* adding it rounds to an integer in the low bits */
-  const qrhi_v2d t = v * 0x1.71547652b82fep0 + shifter; /* x / ln2 + shifter */
-  const qrhi_v2d n = t - shifter;
-  /* r = rh + rl: rh = x - n ln2_hi is exact (ln2_hi has 32 bits); the rounding error c of
-   * r = rh - n ln2_lo is carried into p below */
-  const qrhi_v2d rh = v - n * 0x1.62e42fee00000p-1, rl = n * -0x1.a39ef35793c76p-33;
-  const qrhi_v2d r = rh + rl, c = (rh - r) + rl;
-  /* p = e^r - 1 = r + r^2 Q(r), Q = sum_{k=2}^{13} r^(k-2)/k!, by Estrin's scheme (short
-   * dependency chains; Horner's is about 3x deeper) */
-  const qrhi_v2d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const qrhi_v2d a0 = r * (1.0 / 6) + 0.5, a1 = r * (1.0 / 120) + 1.0 / 24;
-  const qrhi_v2d a2 = r * (1.0 / 5040) + 1.0 / 720, a3 = r * (1.0 / 362880) + 1.0 / 40320;
-  const qrhi_v2d a4 = r * (1.0 / 39916800) + 1.0 / 3628800;
-  const qrhi_v2d a5 = r * (1.0 / 6227020800.0) + 1.0 / 479001600;
-  const qrhi_v2d b0 = a0 + a1 * r2, b1 = a2 + a3 * r2, b2 = a4 + a5 * r2;
-  const qrhi_v2d p0 = r + r2 * ((b0 + b1 * r4) + b2 * r8);
-  const qrhi_v2d p = p0 + (c + c * p0); /* e^(r + c) - 1 */
-  /* 2^n and 2^-n from the integer n in t's low bits (|n| <= 1023: normal numbers) */
-  qrhi_v2i ti;
-  memcpy(&ti, &t, sizeof ti);
-  const qrhi_v2i ni = ti - 0x4338000000000000LL; /* bits of the shifter */
-  const qrhi_v2i si = (ni + 1023) << 52, sj = (1023 - ni) << 52;
-  qrhi_v2d s, sinv;
-  memcpy(&s, &si, sizeof s);
-  memcpy(&sinv, &sj, sizeof sinv);
-  const qrhi_v2d ev = s + s * p, mv = s * (p + (1.0 - sinv));
+  qrhi_v2d ev, mv;
+  qrhi_exp_kernel_v2(v, &ev, &mv); /* the algorithm above, qrh_elem_t.h */
   e[0] = ev[0], e[1] = ev[1];
   em1[0] = mv[0], em1[1] = mv[1];
 }

@@ -177,9 +177,17 @@ def deck_shear_full(mat, name, gamma=0.5):
             "*EL PRINT, ELSET=EALL\nS\n*END STEP\n")
 
 
-def deck_c(mat, name, n=10):
+def block_node(n, i, j, k):
+    """Node number of grid point (i, j, k) of block_mesh(n)."""
+    return 1 + i + (n + 1) * (j + (n + 1) * k)
+
+
+def block_mesh(n):
+    """The unit cube in n x n x n C3D8 elements: *NODE (NALL), *ELEMENT (EALL) and the node
+    sets BOT (z = 0) and TOP (z = 1), as deck lines (the block of decks (c), (e) and of the
+    deal.II reference problem)."""
     lines = ["*NODE, NSET=NALL"]
-    nid = lambda i, j, k: 1 + i + (n + 1) * (j + (n + 1) * k)
+    nid = lambda i, j, k: block_node(n, i, j, k)
     for k in range(n + 1):
         for j in range(n + 1):
             for i in range(n + 1):
@@ -194,12 +202,16 @@ def deck_c(mat, name, n=10):
                      nid(i, j + 1, k + 1)]
                 lines.append(f"{e}, " + ", ".join(map(str, c)))
                 e += 1
-    bot = [nid(i, j, 0) for j in range(n + 1) for i in range(n + 1)]
-    top = [nid(i, j, n) for j in range(n + 1) for i in range(n + 1)]
-    for nm, s in (("BOT", bot), ("TOP", top)):
+    for nm, kk in (("BOT", 0), ("TOP", n)):
+        s = [nid(i, j, kk) for j in range(n + 1) for i in range(n + 1)]
         lines.append(f"*NSET, NSET={nm}")
         for a in range(0, len(s), 16):
             lines.append(", ".join(map(str, s[a:a + 16])))
+    return lines
+
+
+def deck_c(mat, name, n=10):
+    lines = block_mesh(n)
     # a sample element set for the printed stresses: one column through the block and a
     # corner column (keeps the .dat small while covering torsion and shear gradients)
     samp = sorted({1 + i + n * (j + n * k) for k in range(n) for (i, j) in
@@ -218,7 +230,7 @@ def deck_c(mat, name, n=10):
             x, y = i / n - 0.5, j / n - 0.5
             ux = (math.cos(th) - 1) * x - math.sin(th) * y + sh
             uy = math.sin(th) * x + (math.cos(th) - 1) * y
-            t = nid(i, j, n)
+            t = block_node(n, i, j, n)
             lines += [f"{t}, 1, 1, {ux!r}", f"{t}, 2, 2, {uy!r}", f"{t}, 3, 3, {tz!r}"]
     lines += ["*NODE PRINT, NSET=TOP, TOTALS=ONLY", "RF", "*EL PRINT, ELSET=ESAMP", "S",
               "*END STEP"]
@@ -256,27 +268,7 @@ def explicit_cards(kind, name):
 def deck_explicit_block(mat, name, rho, n=10, ramp=False, dtmax=None, period=0.05):
     """The 10x10x10 block, *DYNAMIC, EXPLICIT: top pulled 4 % and sheared 3 %, at once
     (the issue's deck) or ramped over the period; dtmax caps the increment."""
-    lines = ["*NODE, NSET=NALL"]
-    nid = lambda i, j, k: 1 + i + (n + 1) * (j + (n + 1) * k)
-    for k in range(n + 1):
-        for j in range(n + 1):
-            for i in range(n + 1):
-                lines.append(f"{nid(i, j, k)}, {i / n!r}, {j / n!r}, {k / n!r}")
-    lines.append("*ELEMENT, TYPE=C3D8, ELSET=EALL")
-    e = 1
-    for k in range(n):
-        for j in range(n):
-            for i in range(n):
-                c = [nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k),
-                     nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
-                     nid(i, j + 1, k + 1)]
-                lines.append(f"{e}, " + ", ".join(map(str, c)))
-                e += 1
-    for nm, sel in (("BOT", 0), ("TOP", n)):
-        s_ = [nid(i, j, sel) for j in range(n + 1) for i in range(n + 1)]
-        lines.append(f"*NSET, NSET={nm}")
-        for a in range(0, len(s_), 16):
-            lines.append(", ".join(map(str, s_[a:a + 16])))
+    lines = block_mesh(n)
     if ramp:
         lines.append(f"*AMPLITUDE, NAME=RAMP\n0., 0., {period!r}, 1.")
     lines.append(mat.rstrip("\n"))

@@ -82,27 +82,7 @@ def check(ok, msg):
 # ------------------------------------------------------------------ CalculiX
 
 def deck_ref(mat, name, n=N, disp=DISP, steps=STEPS):
-    lines = ["*NODE, NSET=NALL"]
-    nid = lambda i, j, k: 1 + i + (n + 1) * (j + (n + 1) * k)
-    for k in range(n + 1):
-        for j in range(n + 1):
-            for i in range(n + 1):
-                lines.append(f"{nid(i, j, k)}, {i / n!r}, {j / n!r}, {k / n!r}")
-    lines.append("*ELEMENT, TYPE=C3D8, ELSET=EALL")
-    e = 1
-    for k in range(n):
-        for j in range(n):
-            for i in range(n):
-                c = [nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k),
-                     nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
-                     nid(i, j + 1, k + 1)]
-                lines.append(f"{e}, " + ", ".join(map(str, c)))
-                e += 1
-    for nm, kk in (("BOT", 0), ("TOP", n)):
-        s = [nid(i, j, kk) for j in range(n + 1) for i in range(n + 1)]
-        lines.append(f"*NSET, NSET={nm}")
-        for a in range(0, len(s), 16):
-            lines.append(", ".join(map(str, s[a:a + 16])))
+    lines = rd.block_mesh(n)
     lines.append(mat.rstrip("\n"))
     # DIRECT: exactly `steps` equal increments, as in the deal.II run
     lines += [f"*SOLID SECTION, ELSET=EALL, MATERIAL={name}", "*STEP, NLGEOM, INC=1000",
