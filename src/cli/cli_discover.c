@@ -211,25 +211,8 @@ int cli_discover(int argc, char **argv) {
     }
     FILE *j = ok ? cli_out_open(&od, "fit.json") : NULL;
     if (j) {
-      fprintf(j, "{\n  \"model\": ");
-      cli_json_str(j, qrh_model_name(t));
-      fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", qrh_model_id(t));
-      cli_json_str(j, m.kase->id);
-      fprintf(j, ",\n  \"vol\": ");
-      cli_json_str(j, qrh_vol_name(m.vol));
-      fprintf(j, ",\n  \"objective\": ");
-      cli_json_str(j, qrh_fit_objective_name(pb->objective));
-      fprintf(j, ",\n  \"parameters\": [");
-      for (int k = 0; k < qrh_model_nparam(t); k++) {
-        fprintf(j, "%s\n    {\"name\": ", k ? "," : "");
-        cli_json_str(j, qrh_model_param(t, k)->name);
-        fprintf(j, ", \"unit\": ");
-        cli_json_str(j, qrh_model_param(t, k)->unit);
-        fprintf(j, ", \"value\": ");
-        cli_json_num(j, rec->fit.p[k]);
-        fprintf(j, ", \"state\": \"%s\"}", rec->fit.state[k] == QRH_FIT_FREE ? "fitted" : rec->fit.state[k] == QRH_FIT_FIXED ? "fixed" : "held");
-      }
-      fprintf(j, "\n  ],\n  \"modes\": {");
+      cli_json_fit_head(j, &m, pb->objective, &rec->fit);
+      fprintf(j, ",\n  \"modes\": {");
       for (int md = 0, c = 0; md < 3; md++) {
         if (!pb->data[md]) continue;
         fprintf(j, "%s\n    \"%s\": {\"file\": ", c++ ? "," : "", qrh_fit_mode_name(md));

@@ -15,10 +15,6 @@
 #define FIT_MAXREP 32
 #define FIT_CURVE 121
 
-static const char *state_text(int s) {
-  return s == QRH_FIT_FREE ? "fitted" : s == QRH_FIT_FIXED ? "fixed" : "held";
-}
-
 /* "name=value" against the model's parameter rows. */
 static int parse_assign(const char *cmd, const char *opt, const char *s, const qrh_model_type *t,
                         int *j, double *v) {
@@ -323,7 +319,7 @@ int cli_fit(int argc, char **argv) {
   printf("\nparameters (standard errors from the Jacobian at the optimum):\n");
   for (int j = 0; j < qrh_model_nparam(t); j++) {
     printf("  %-8s = %-14.8g %-4s %s", qrh_model_param(t, j)->name, res.p[j], qrh_model_param(t, j)->unit,
-           state_text(res.state[j]));
+           cli_fit_state_text(res.state[j]));
     if (res.state[j] == QRH_FIT_FREE) {
       if (isfinite(res.stderr_p[j])) printf(" +- %.3g", res.stderr_p[j]);
       else printf(" +- (not identifiable)");
@@ -486,26 +482,9 @@ int cli_fit(int argc, char **argv) {
   }
   FILE *j = cli_out_open(&od, "fit.json");
   if (!j) goto fail;
-  fprintf(j, "{\n  \"model\": ");
-  cli_json_str(j, qrh_model_name(t));
-  fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", qrh_model_id(t));
-  cli_json_str(j, m.kase->id);
-  fprintf(j, ",\n  \"vol\": ");
-  cli_json_str(j, qrh_vol_name(m.vol));
-  fprintf(j, ",\n  \"objective\": ");
-  cli_json_str(j, qrh_fit_objective_name(pb.objective));
+  cli_json_fit_head(j, &m, pb.objective, &res);
   fprintf(j, ",\n  \"orientation\": \"%s\"", pb.shear_average ? "average" : "aligned");
-  fprintf(j, ",\n  \"parameters\": [");
-  for (int k = 0; k < qrh_model_nparam(t); k++) {
-    fprintf(j, "%s\n    {\"name\": ", k ? "," : "");
-    cli_json_str(j, qrh_model_param(t, k)->name);
-    fprintf(j, ", \"unit\": ");
-    cli_json_str(j, qrh_model_param(t, k)->unit);
-    fprintf(j, ", \"value\": ");
-    cli_json_num(j, res.p[k]);
-    fprintf(j, ", \"state\": \"%s\"}", state_text(res.state[k]));
-  }
-  fprintf(j, "\n  ],\n  \"standard_errors\": {");
+  fprintf(j, ",\n  \"standard_errors\": {");
   for (int k = 0; k < qrh_model_nparam(t); k++) {
     fprintf(j, "%s", k ? ", " : "");
     cli_json_str(j, qrh_model_param(t, k)->name);

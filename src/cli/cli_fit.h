@@ -7,6 +7,12 @@
 /* JSON: a number (non-finite -> null); a string (escaped; invalid UTF-8 -> U+FFFD). */
 void cli_json_num(FILE *f, double x);
 void cli_json_str(FILE *f, const char *s);
+/* "fitted", "fixed" or "held" for a qrh_fit_result state. */
+const char *cli_fit_state_text(int state);
+/* The opening of fit.json that fit and discover share: "{" and the keys model, model_id,
+ * case, vol, objective and the parameters array (name, unit, value, state) of r; the
+ * caller continues with ",\n  ..." and closes the object. */
+void cli_json_fit_head(FILE *j, const qrh_material *m, int objective, const qrh_fit_result *r);
 int cli_utf8_valid(const char *s);
 /* gnuplot single-quoted string. */
 void cli_gp_str(FILE *f, const char *s);

@@ -70,6 +70,33 @@ void cli_json_str(FILE *f, const char *s) {
   fputc('"', f);
 }
 
+const char *cli_fit_state_text(int state) {
+  return state == QRH_FIT_FREE ? "fitted" : state == QRH_FIT_FIXED ? "fixed" : "held";
+}
+
+void cli_json_fit_head(FILE *j, const qrh_material *m, int objective, const qrh_fit_result *r) {
+  const qrh_model_type *t = m->type;
+  fprintf(j, "{\n  \"model\": ");
+  cli_json_str(j, qrh_model_name(t));
+  fprintf(j, ",\n  \"model_id\": %d,\n  \"case\": ", qrh_model_id(t));
+  cli_json_str(j, m->kase->id);
+  fprintf(j, ",\n  \"vol\": ");
+  cli_json_str(j, qrh_vol_name(m->vol));
+  fprintf(j, ",\n  \"objective\": ");
+  cli_json_str(j, qrh_fit_objective_name(objective));
+  fprintf(j, ",\n  \"parameters\": [");
+  for (int k = 0; k < qrh_model_nparam(t); k++) {
+    fprintf(j, "%s\n    {\"name\": ", k ? "," : "");
+    cli_json_str(j, qrh_model_param(t, k)->name);
+    fprintf(j, ", \"unit\": ");
+    cli_json_str(j, qrh_model_param(t, k)->unit);
+    fprintf(j, ", \"value\": ");
+    cli_json_num(j, r->p[k]);
+    fprintf(j, ", \"state\": \"%s\"}", cli_fit_state_text(r->state[k]));
+  }
+  fprintf(j, "\n  ]");
+}
+
 /* ---- the *USER MATERIAL block (qrhyper props) ------------------------------------- */
 
 static void props_argv(const qrh_material *m, const char *matname, const char *target,

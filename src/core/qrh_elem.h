@@ -34,12 +34,7 @@ static inline double qrhi_elem_real(int64_t i) {
 #define QE_REAL(i) qrhi_elem_real(i)
 #define QE_FN(name) name##_d
 #include "qrh_elem_t.h"
-#undef QE_T
-#undef QE_I
-#undef QE_U
-#undef QE_BITS
-#undef QE_REAL
-#undef QE_FN
+#include "qrh_elem_unset.h"
 
 static inline double qrhi_elem_log(double x) {
   return x >= DBL_MIN && x <= DBL_MAX ? qrhi_log_core_d(x) : log(x);

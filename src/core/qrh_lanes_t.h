@@ -61,12 +61,7 @@ QRH_LANE_INLINE QS QFN(qrhi_lane_sqrt)(QS x) {
 #define QE_REAL(i) ((QS)(i))
 #define QE_FN(name) QFN(name)
 #include "qrh_elem_t.h"
-#undef QE_T
-#undef QE_I
-#undef QE_U
-#undef QE_BITS
-#undef QE_REAL
-#undef QE_FN
+#include "qrh_elem_unset.h"
 
 /* e = e^x, em1 = e^x - 1 (the scalar pipeline's QVEXP, qrhi_vexp2, lane by lane). */
 QRH_LANE_INLINE void QFN(qrhi_lane_exp_both)(QS x, QS *e, QS *em1) {

@@ -38,12 +38,7 @@ typedef uint64_t qrhi_v2u __attribute__((vector_size(16)));
 #define QE_REAL(i) ((qrhi_v2d)(i))
 #define QE_FN(name) name##_v2
 #include "qrh_elem_t.h"
-#undef QE_T
-#undef QE_I
-#undef QE_U
-#undef QE_BITS
-#undef QE_REAL
-#undef QE_FN
+#include "qrh_elem_unset.h"
 
 /* e = e^x, em1 = e^x - 1 for x[0], x[1]. */
 static inline void qrhi_vexp2(const double x[2], double e[2], double em1[2]) {
