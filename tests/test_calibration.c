@@ -18,26 +18,8 @@
 #include "qrh_test.h"
 #include "qrh_internal.h"
 
-#define DATA_DIR "verification/data/brain"
-static const char *const mode_name[3] = {"tension", "compression", "shear"};
+#define DATA_DIR QRH_TEST_DATA_DIR
 
-static void load_region(const char *region, qrh_fit_data d[3]) {
-  for (int md = 0; md < 3; md++) {
-    char path[256];
-    qrh_error e;
-    snprintf(path, sizeof path, DATA_DIR "/%s_%s.csv", region, mode_name[md]);
-    assert_int_equal(qrh_fit_data_read(path, md, &d[md], &e), QRH_OK);
-  }
-}
-
-static void material(qrh_material *m, const char *name, const double *p) {
-  qrh_error e;
-  const qrh_model_type *t = qrh_model_find(name);
-  assert_non_null(t);
-  int st = qrh_material_init(m, name, NULL, p, qrh_model_nparam(t), &e);
-  if (st) print_error("%s\n", e.msg);
-  assert_int_equal(st, QRH_OK);
-}
 
 /* ---- A = dP/dF against central differences of P --------------------------------------- */
 static void test_first_elasticity_fd(void **state) {
@@ -50,7 +32,7 @@ static void test_first_elasticity_fd(void **state) {
     double p[QRH_MAX_PARAMS];
     for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
     qrh_material m;
-    material(&m, models[v], p);
+    qrh_test_material(&m, models[v], p);
     for (int s = 0; s < 4; s++) {
       double F[9], P[9], A[81];
       qrh_rng_deformation(&rng, 0.85, 1.15, F);
@@ -112,7 +94,7 @@ static void test_ellipticity_vs_brute_force(void **state) {
   (void)state;
   const double pq[5] = {1.55, -17.5, 1.11, 22.2, 50};
   qrh_material m;
-  material(&m, "qr-separable", pq);
+  qrh_test_material(&m, "qr-separable", pq);
   double worst = 0;
   static const int paths[4] = {QRH_STAB_UNIAXIAL_1, QRH_STAB_SHEAR_12, QRH_STAB_SHEAR_21, QRH_STAB_UNIAXIAL_OFF};
   static const double xs[4] = {0.8, 0.4, 0.5, 1.15};
@@ -138,9 +120,9 @@ static void test_issue_states(void **state) {
   const double pq[5] = {1.55, -17.5, 1.11, 22.2, 50}, po[3] = {1.55, -17.5, 50};
   const double pc[5] = {1.55, -17.5, 1.11, 22.2, 50};
   qrh_material ms, mo, mc;
-  material(&ms, "qr-separable", pq);
-  material(&mo, "ogden-1", po);
-  material(&mc, "qr-coupled", pc);
+  qrh_test_material(&ms, "qr-separable", pq);
+  qrh_test_material(&mo, "ogden-1", po);
+  qrh_test_material(&mc, "qr-coupled", pc);
   for (int k = 0; k < 4; k++) {
     double F[9], qs, qo, qc;
     qrh_stab_path_deformation(paths[k], xs[k], F);
@@ -167,7 +149,7 @@ static void test_issue_states(void **state) {
     double p[QRH_MAX_PARAMS];
     for (int j = 0; j < qrh_model_nparam(t); j++) p[j] = qrh_model_param(t, j)->example;
     qrh_material m;
-    material(&m, coupled[v], p);
+    qrh_test_material(&m, coupled[v], p);
     assert_int_equal(qrh_stability_report(&m, &r, NULL), QRH_OK);
     print_message("%s example: elliptic stretch [%.4g, %.4g], shear <= %.4g\n", coupled[v],
                   r.lmin[0], r.lmax[0], r.gmax[0]);
@@ -179,7 +161,7 @@ static void test_issue_states(void **state) {
 static void test_balanced_objective(void **state) {
   (void)state;
   qrh_fit_data d[3];
-  load_region("corona_radiata", d);
+  qrh_test_load_region("corona_radiata", d);
   qrh_fit_problem pb;
   qrh_fit_result r;
   qrh_error e;
@@ -206,7 +188,7 @@ static void test_yeoh_in_pascal(void **state) {
   (void)state;
   const double pt[4] = {5e5, -5e4, 1e4, 5e7}; /* c10, c20, c30 [Pa], kappa */
   qrh_material m;
-  material(&m, "yeoh", pt);
+  qrh_test_material(&m, "yeoh", pt);
   qrh_fit_data d[3];
   for (int md = 0; md < 3; md++) {
     double x[17], y[17];
@@ -234,7 +216,7 @@ static void test_yeoh_in_pascal(void **state) {
 static void test_extreme_starts(void **state) {
   (void)state;
   qrh_fit_data d[3];
-  load_region("cortex", d);
+  qrh_test_load_region("cortex", d);
   qrh_fit_problem pb;
   qrh_fit_result r;
   qrh_error e;
@@ -315,7 +297,7 @@ static void test_nnls(void **state) {
 static void test_uncertainty(void **state) {
   (void)state;
   qrh_fit_data d[3];
-  load_region("cortex", d);
+  qrh_test_load_region("cortex", d);
   qrh_fit_problem pb;
   qrh_fit_result r;
   qrh_error e;
@@ -339,7 +321,7 @@ static void test_uncertainty(void **state) {
 static void test_discover_cortex(void **state) {
   (void)state;
   qrh_fit_data d[3];
-  load_region("cortex", d);
+  qrh_test_load_region("cortex", d);
   qrh_discover_problem dp;
   qrh_discover_problem_init(&dp);
   for (int md = 0; md < 3; md++) dp.base.data[md] = &d[md];

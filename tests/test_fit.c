@@ -22,30 +22,16 @@
 #include "qrh_internal.h"
 #include "qrh_internal.h"
 
-#define DATA_DIR "verification/data/brain"
+#define DATA_DIR QRH_TEST_DATA_DIR
 
 static const char *const mode_name[3] = {"tension", "compression", "shear"};
 
+/* The region's three curves, 17 points each (the shipped data). */
 static void load_region(const char *region, qrh_fit_data d[3]) {
-  for (int md = 0; md < 3; md++) {
-    char path[256];
-    qrh_error e;
-    snprintf(path, sizeof path, DATA_DIR "/%s_%s.csv", region, mode_name[md]);
-    int st = qrh_fit_data_read(path, md, &d[md], &e);
-    if (st) print_error("%s\n", e.msg);
-    assert_int_equal(st, QRH_OK);
-    assert_int_equal(d[md].n, 17);
-  }
+  qrh_test_load_region(region, d);
+  for (int md = 0; md < 3; md++) assert_int_equal(d[md].n, 17);
 }
 
-static void material(qrh_material *m, const char *name, const double *p) {
-  qrh_error e;
-  const qrh_model_type *t = qrh_model_find(name);
-  assert_non_null(t);
-  int st = qrh_material_init(m, name, NULL, p, qrh_model_nparam(t), &e);
-  if (st) print_error("%s\n", e.msg);
-  assert_int_equal(st, QRH_OK);
-}
 
 /* ---- data ---------------------------------------------------------------------------- */
 
@@ -128,7 +114,7 @@ static void test_forward_closed_forms(void **state) {
   qrh_error e;
   double worst = 0;
   const double p[5] = {1.5, -18.0, 1.1, 20.0, 50.0};
-  material(&m, "qr-separable", p);
+  qrh_test_material(&m, "qr-separable", p);
   for (int k = 0; k <= 20; k++) {
     double l = 0.8 + 0.02 * k, P, a2;
     int it;
@@ -146,7 +132,7 @@ static void test_forward_closed_forms(void **state) {
   const double pn[2] = {2.0, 50.0};
   const char *nh[2] = {"neo-hookean", "qr-neo-hookean"};
   for (int v = 0; v < 2; v++) {
-    material(&m, nh[v], pn);
+    qrh_test_material(&m, nh[v], pn);
     for (int k = 0; k <= 10; k++) {
       double l = 0.85 + 0.03 * k, g = 0.05 * k, P;
       assert_int_equal(qrh_fit_response(&m, QRH_FIT_TENSION, l, 0, &P, NULL, &e), QRH_OK);
@@ -157,7 +143,7 @@ static void test_forward_closed_forms(void **state) {
   }
   if (qrh_model_find("ogden-1")) {
     const double po[3] = {1.5, -18.1, 50.0};
-    material(&m, "ogden-1", po);
+    qrh_test_material(&m, "ogden-1", po);
     for (int k = 0; k <= 10; k++) {
       double l = 0.9 + 0.02 * k, g = 0.02 * k, P;
       assert_int_equal(qrh_fit_response(&m, QRH_FIT_TENSION, l, 0, &P, NULL, &e), QRH_OK);
@@ -504,7 +490,7 @@ static void recover(const char *model, const double *ptrue, double *worst) {
   if (!t) print_error("model %s not in the registry\n", model);
   assert_non_null(t);
   qrh_material m;
-  material(&m, model, ptrue);
+  qrh_test_material(&m, model, ptrue);
   qrh_fit_data d[3];
   synth(&m, 0x5eed0000u + (uint64_t)qrh_model_id(t), d);
   qrh_fit_problem pb;

@@ -50,30 +50,13 @@ int cli_discover(int argc, char **argv) {
     if (qrh_param_check(qrh_model_param(pb->type, kj), v, &e)) return cli_fail(cmd, "--fix: %s", e.msg);
     pb->fixed[kj] = 1, pb->fix_value[kj] = v;
   }
-  static const char *const mode_opt[3] = {"--tension", "--compression", "--shear"};
   const char *files[3];
   qrh_fit_data data[3];
   memset(data, 0, sizeof data);
-  int nmodes = 0, rc = 2;
+  int rc = 2;
   qrh_error e;
-  for (int md = 0; md < 3; md++) {
-    files[md] = cli_opt(argc, argv, mode_opt[md]);
-    if (!files[md]) continue;
-    if (qrh_fit_data_read(files[md], md, &data[md], &e)) {
-      cli_fail(cmd, "%s: %s", mode_opt[md], e.msg);
-      goto done;
-    }
-    pb->data[md] = &data[md];
-    nmodes++;
-  }
-  if (!nmodes) {
-    cli_fail(cmd, "no data: give at least one of --tension, --compression, --shear FILE");
-    goto done;
-  }
-  if (cli_parse_stability(cmd, cli_opt(argc, argv, "--stability"), pb->data, &pb->stab_on, &pb->stab_range))
-    goto done;
   struct qrh_stab_range twice;
-  cli_stab_twice(pb->data, &twice);
+  if (cli_fit_inputs(cmd, argc, argv, files, data, pb, &twice)) goto done;
   static qrh_discover_result res;
   if (qrh_discover_run(&dp, &res, &e) != QRH_OK && res.ncand == 0) {
     cli_fail(cmd, "%s", e.msg);

@@ -250,29 +250,12 @@ int cli_fit(int argc, char **argv) {
       return cli_fail(cmd, "--start %s: parameter is also given in --fix", qrh_model_param(t, j)->name);
     pb.has_start[j] = 1, pb.start[j] = v;
   }
-  static const char *const mode_opt[3] = {"--tension", "--compression", "--shear"};
   const char *files[3];
   qrh_fit_data data[3];
   memset(data, 0, sizeof data);
-  int nmodes = 0, rc = 2;
-  for (int md = 0; md < 3; md++) {
-    files[md] = cli_opt(argc, argv, mode_opt[md]);
-    if (!files[md]) continue;
-    if (qrh_fit_data_read(files[md], md, &data[md], &e)) {
-      cli_fail(cmd, "%s: %s", mode_opt[md], e.msg);
-      goto done;
-    }
-    pb.data[md] = &data[md];
-    nmodes++;
-  }
-  if (!nmodes) {
-    cli_fail(cmd, "no data: give at least one of --tension, --compression, --shear FILE");
-    goto done;
-  }
-  if (cli_parse_stability(cmd, cli_opt(argc, argv, "--stability"), pb.data, &pb.stab_on, &pb.stab_range))
-    goto done;
+  int rc = 2;
   struct qrh_stab_range twice;
-  cli_stab_twice(pb.data, &twice);
+  if (cli_fit_inputs(cmd, argc, argv, files, data, &pb, &twice)) goto done;
   const char *out = cli_opt(argc, argv, "--out");
   const char *matname = cli_opt(argc, argv, "--name");
   qrh_fit_result res, free_res;

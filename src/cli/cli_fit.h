@@ -7,6 +7,11 @@
 /* JSON: a number (non-finite -> null); a string (escaped; invalid UTF-8 -> U+FFFD). */
 void cli_json_num(FILE *f, double x);
 void cli_json_str(FILE *f, const char *s);
+/* The data options --tension, --compression, --shear FILE (at least one) read into data[]
+ * and pb->data (files[] their names, NULL where not given), --stability into pb, and the
+ * twice-the-data range. 0, or 2 after the message; the caller frees data[] either way. */
+int cli_fit_inputs(const char *cmd, int argc, char **argv, const char *files[3],
+                   qrh_fit_data data[3], qrh_fit_problem *pb, struct qrh_stab_range *twice);
 /* "fitted", "fixed" or "held" for a qrh_fit_result state. */
 const char *cli_fit_state_text(int state);
 /* The opening of fit.json that fit and discover share: "{" and the keys model, model_id,

@@ -97,6 +97,25 @@ void cli_json_fit_head(FILE *j, const qrh_material *m, int objective, const qrh_
   fprintf(j, "\n  ]");
 }
 
+int cli_fit_inputs(const char *cmd, int argc, char **argv, const char *files[3],
+                   qrh_fit_data data[3], qrh_fit_problem *pb, struct qrh_stab_range *twice) {
+  static const char *const mode_opt[3] = {"--tension", "--compression", "--shear"};
+  int nmodes = 0;
+  qrh_error e;
+  for (int md = 0; md < 3; md++) {
+    files[md] = cli_opt(argc, argv, mode_opt[md]);
+    if (!files[md]) continue;
+    if (qrh_fit_data_read(files[md], md, &data[md], &e)) return cli_fail(cmd, "%s: %s", mode_opt[md], e.msg);
+    pb->data[md] = &data[md];
+    nmodes++;
+  }
+  if (!nmodes) return cli_fail(cmd, "no data: give at least one of --tension, --compression, --shear FILE");
+  if (cli_parse_stability(cmd, cli_opt(argc, argv, "--stability"), pb->data, &pb->stab_on, &pb->stab_range))
+    return 2;
+  cli_stab_twice(pb->data, twice);
+  return 0;
+}
+
 /* ---- the *USER MATERIAL block (qrhyper props) ------------------------------------- */
 
 static void props_argv(const qrh_material *m, const char *matname, const char *target,

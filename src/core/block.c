@@ -17,38 +17,9 @@
 
 #if QRH_HAVE_LANES
 #define QRH_LANE_PASS
-
-#define QRH_LANE_ISA 0
-#include "qrh_lane_begin.h"
-#include "qrh_scalar.h"
-#include "qrh_lanes_t.h"
-#include "qrh_vol_t.h"
-#include "tau_t.h"
-#include "block_t.h"
-#include "qrh_lane_end.h"
-#undef QRH_LANE_ISA
-
-#if defined(__x86_64__) || defined(__i386__)
-#define QRH_LANE_ISA 1
-#include "qrh_lane_begin.h"
-#include "qrh_scalar.h"
-#include "qrh_lanes_t.h"
-#include "qrh_vol_t.h"
-#include "tau_t.h"
-#include "block_t.h"
-#include "qrh_lane_end.h"
-#undef QRH_LANE_ISA
-
-#define QRH_LANE_ISA 2
-#include "qrh_lane_begin.h"
-#include "qrh_scalar.h"
-#include "qrh_lanes_t.h"
-#include "qrh_vol_t.h"
-#include "tau_t.h"
-#include "block_t.h"
-#include "qrh_lane_end.h"
-#undef QRH_LANE_ISA
-#endif
+#define QRH_LANE_BODY "block_t.h"
+#include "qrh_lane_isas.h"
+#undef QRH_LANE_BODY
 
 #undef QRH_LANE_PASS
 #include "qrh_scalar.h"

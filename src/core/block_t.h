@@ -1,6 +1,6 @@
 /* block_t.h - the batched stress kernel: QRH_LANE_N points at once, one per vector lane
- * (template; block.c includes it once per instruction set inside its qrh_lane_begin.h
- * region, after qrh_scalar.h, qrh_lanes_t.h, qrh_vol_t.h and tau_t.h in lane mode).
+ * (template; block.c instantiates it once per instruction set through qrh_lane_isas.h,
+ * after qrh_scalar.h and qrh_lanes_t.h in lane mode; it brings qrh_vol_t.h and tau_t.h).
  *
  * Stress only (W and the Cauchy stress; explicit codes need no tangent) for the two routes
  * that need no per-point branching: QR_SEPARABLE and QR_DIRECT, with the model's own terms
@@ -9,12 +9,14 @@
  * term, the gradient dW/dR, tau_map, the rotation to the global frame - follows the scalar
  * pipeline operation for operation (eval_frame in eval_t.h, qrhi_qr_gs in kinematics_t.h,
  * the stress halves of sep_qframe in separable_t.h and qr_direct_qframe in route_qr_t.h,
- * lean_cauchy in eval.c), so a lane differs from the scalar path only where the elementary
- * functions do (qrh_lanes_t.h; libm's log and cbrt against the lane versions):
- * tests/test_core_block.c measures it (<= 4 ulp-level relative differences).
+ * lean_cauchy in eval.c) with the same elementary functions (qrh_elem_t.h), so a lane
+ * equals the scalar path bit for bit (tests/test_core_block.c: block_vs_scalar_rel = 0).
  * Any lane the scalar path would reject or that ends non-finite (det F <= 0, numerically
  * singular F, NaN or Inf in F, overflow) is flagged, and block.c evaluates that point
  * through qrh_eval_cauchy instead (its status, message and zeroed output). */
+
+#include "qrh_vol_t.h"
+#include "tau_t.h"
 
 /* The material frame and the QR of the lanes' F (global, row major): r (r[6] layout), the
  * rotation Qg = A Q to the global frame; bad gets the lanes qrhi_qr_gs or eval_frame

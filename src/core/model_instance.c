@@ -34,28 +34,10 @@
 #if defined(QRH_MODEL_LANES_SEPARABLE) || defined(QRH_MODEL_LANES_QR_DIRECT)
 #if QRH_HAVE_LANES
 #define QRH_LANE_PASS
-#define QRH_LANE_ISA 0
-#include "qrh_lane_begin.h"
-#include "qrh_scalar.h"
-#include "qrh_lanes_t.h"
-#include QRH_MODEL_SOURCE
-#include "qrh_lane_end.h"
-#undef QRH_LANE_ISA
+#define QRH_LANE_BODY QRH_MODEL_SOURCE
+#include "qrh_lane_isas.h"
+#undef QRH_LANE_BODY
 #if defined(__x86_64__) || defined(__i386__)
-#define QRH_LANE_ISA 1
-#include "qrh_lane_begin.h"
-#include "qrh_scalar.h"
-#include "qrh_lanes_t.h"
-#include QRH_MODEL_SOURCE
-#include "qrh_lane_end.h"
-#undef QRH_LANE_ISA
-#define QRH_LANE_ISA 2
-#include "qrh_lane_begin.h"
-#include "qrh_scalar.h"
-#include "qrh_lanes_t.h"
-#include QRH_MODEL_SOURCE
-#include "qrh_lane_end.h"
-#undef QRH_LANE_ISA
 #define QRH_LANE_FN(f, isa) QRH_LCAT_(f, isa)
 #else
 #define QRH_LANE_FN(f, isa) NULL /* non-x86: the portable instance only */

@@ -186,15 +186,19 @@ int qrh_fit_axis_response(const qrh_material *m0, const double n[3], double l, d
   return QRH_OK;
 }
 
-int qrhi_fit_score_average(const qrh_material *m, const qrh_fit_data *d, double *r2,
-                           double *rmse, qrh_error *err) {
+/* R^2 and RMSE of the material's response against d: its own mode's response, or with
+ * shear_average the orientation average of the six simple shears (--orientation average). */
+static int score(const qrh_material *m, const qrh_fit_data *d, int shear_average, double *r2,
+                 double *rmse, qrh_error *err) {
   if (!m || !d || d->n < 1) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_score: no data");
   double mean = 0, ssr = 0, sst = 0;
   for (int i = 0; i < d->n; i++) mean += d->y[i];
   mean /= d->n;
   for (int i = 0; i < d->n; i++) {
     double P;
-    int st = qrh_fit_shear_response(m, QRH_FIT_SHEAR_AVERAGE, d->x[i], 0, &P, NULL, err);
+    int st = shear_average
+                 ? qrh_fit_shear_response(m, QRH_FIT_SHEAR_AVERAGE, d->x[i], 0, &P, NULL, err)
+                 : qrh_fit_response(m, d->mode, d->x[i], 0, &P, NULL, err);
     if (st != QRH_OK) return st;
     ssr += (P - d->y[i]) * (P - d->y[i]);
     sst += (d->y[i] - mean) * (d->y[i] - mean);
@@ -202,6 +206,11 @@ int qrhi_fit_score_average(const qrh_material *m, const qrh_fit_data *d, double 
   if (r2) *r2 = sst > 0 ? 1.0 - ssr / sst : (ssr == 0 ? 1.0 : -HUGE_VAL);
   if (rmse) *rmse = sqrt(ssr / d->n);
   return QRH_OK;
+}
+
+int qrhi_fit_score_average(const qrh_material *m, const qrh_fit_data *d, double *r2,
+                           double *rmse, qrh_error *err) {
+  return score(m, d, 1, r2, rmse, err);
 }
 
 int qrh_fit_response(const qrh_material *m, int mode, double x, unsigned long dmask,
@@ -282,18 +291,5 @@ int qrh_fit_small_strain(const qrh_material *m0, double *G0, double *E0, qrh_err
 
 int qrh_fit_score(const qrh_material *m, const qrh_fit_data *d, double *r2, double *rmse,
                   qrh_error *err) {
-  if (!m || !d || d->n < 1) return qrhi_error_set(err, QRH_ERR_ARG, "qrh_fit_score: no data");
-  double mean = 0, ssr = 0, sst = 0;
-  for (int i = 0; i < d->n; i++) mean += d->y[i];
-  mean /= d->n;
-  for (int i = 0; i < d->n; i++) {
-    double P;
-    int st = qrh_fit_response(m, d->mode, d->x[i], 0, &P, NULL, err);
-    if (st != QRH_OK) return st;
-    ssr += (P - d->y[i]) * (P - d->y[i]);
-    sst += (d->y[i] - mean) * (d->y[i] - mean);
-  }
-  if (r2) *r2 = sst > 0 ? 1.0 - ssr / sst : (ssr == 0 ? 1.0 : -HUGE_VAL);
-  if (rmse) *rmse = sqrt(ssr / d->n);
-  return QRH_OK;
+  return score(m, d, 0, r2, rmse, err);
 }

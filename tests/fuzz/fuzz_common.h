@@ -9,6 +9,8 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "qrhyper/qrhyper.h"
+
 typedef struct {
   const uint8_t *p;
   size_t n;
@@ -54,6 +56,27 @@ static inline int fuzz_finite(const double *x, int n) {
   for (int k = 0; k < n; k++)
     if (!isfinite(x[k])) return 0;
   return 1;
+}
+
+/* PROPS(1..nprops) of the UMAT and VUMAT targets: with structured, the head (model id,
+ * case code unless opt bit 6, PROPS(3) options V, A = opt bit 2, M, S from opt), the axes
+ * when A is set, then the model's parameters around their examples; every other entry a
+ * fuzzed double. */
+static inline void fuzz_props(fuzz_in *in, int structured, const qrh_model_type *t,
+                              const qrh_case *c, unsigned opt, double *props, int nprops) {
+  const int axes = (opt >> 2) & 1;
+  int k0 = 0;
+  if (structured) {
+    props[0] = qrh_model_id(t);
+    props[1] = (opt & 0x40) ? 0 : c->code;
+    props[2] = (opt & 3) % 3 + 10 * axes + 100 * ((opt >> 4) % 3) + 1000 * ((opt >> 7) & 1);
+    k0 = 3;
+    if (axes)
+      for (int k = 0; k < 6 && k0 < nprops; k++) props[k0++] = fuzz_double(in, k == 0 || k == 4 ? 1.0 : 0.0);
+    for (int j = 0; k0 < nprops; j++, k0++)
+      props[k0] = fuzz_double(in, j < qrh_model_nparam(t) ? qrh_model_param(t, j)->example : 1.0);
+  }
+  for (int k = k0; k < nprops; k++) props[k] = fuzz_double(in, 1.0);
 }
 
 #endif

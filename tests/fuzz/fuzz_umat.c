@@ -13,7 +13,6 @@
 
 #include "fuzz_common.h"
 #include "qrh_internal.h"
-#include "qrh_internal.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fuzz_in in = {data, size};
@@ -46,18 +45,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   double *dstran = calloc((size_t)nalloc, sizeof(double));
   double *statev = calloc((size_t)(nstatv > 0 ? nstatv : 1), sizeof(double));
   if (!props || !stress || !ddsdde || !stran || !dstran || !statev) abort();
-  int k0 = 0;
-  if (structured) {
-    props[0] = qrh_model_id(t);
-    props[1] = (opt & 0x40) ? 0 : c->code;
-    props[2] = (opt & 3) % 3 + 10 * axes + 100 * ((opt >> 4) % 3) + 1000 * ((opt >> 7) & 1);
-    k0 = 3;
-    if (axes)
-      for (int k = 0; k < 6 && k0 < nprops; k++) props[k0++] = fuzz_double(&in, k == 0 || k == 4 ? 1.0 : 0.0);
-    for (int j = 0; k0 < nprops; j++, k0++)
-      props[k0] = fuzz_double(&in, j < qrh_model_nparam(t) ? qrh_model_param(t, j)->example : 1.0);
-  }
-  for (int k = k0; k < nprops; k++) props[k] = fuzz_double(&in, 1.0);
+  fuzz_props(&in, structured, t, c, opt, props, nprops);
   double F[9];
   for (int k = 0; k < 9; k++) F[k] = (flags & 4) ? (k % 4 == 0) + fuzz_small(&in, 1.0, 0.0)
                                                  : fuzz_double(&in, k % 4 == 0 ? 1.0 : 0.0);

@@ -38,18 +38,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const int axes = (opt >> 2) & 1;
   if (structured && (flags & 2)) nprops = qrh_umat_nprops(t, axes);
   double *props = alloc(nprops);
-  int k0 = 0;
-  if (structured) {
-    props[0] = qrh_model_id(t);
-    props[1] = (opt & 0x40) ? 0 : c->code;
-    props[2] = (opt & 3) % 3 + 10 * axes + 100 * ((opt >> 4) % 3) + 1000 * ((opt >> 7) & 1);
-    k0 = 3;
-    if (axes)
-      for (int k = 0; k < 6 && k0 < nprops; k++) props[k0++] = fuzz_double(&in, k == 0 || k == 4 ? 1.0 : 0.0);
-    for (int j = 0; k0 < nprops; j++, k0++)
-      props[k0] = fuzz_double(&in, j < qrh_model_nparam(t) ? qrh_model_param(t, j)->example : 1.0);
-  }
-  for (int k = k0; k < nprops; k++) props[k] = fuzz_double(&in, 1.0);
+  fuzz_props(&in, structured, t, c, opt, props, nprops);
   const int nsym = ndir + nshr, ndef = ndir + 2 * nshr, n = nblock;
   const int nsa = nsym > 0 ? n * nsym : 0, nda = ndef > 0 ? n * ndef : 0;
   double *coord = alloc(3 * n), *charl = alloc(n), *dens = alloc(n), *dstr = alloc(nsa);

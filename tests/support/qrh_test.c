@@ -109,3 +109,23 @@ void qrh_mat3_mul(const double a[9], const double b[9], double c[9]) {
 void qrh_test_cx_params(const qrh_material *m, const double *p_im, qrh_cx *pc) {
   for (int k = 0; k < m->nparam; k++) pc[k] = qrhi_cmplx(m->p[k], p_im ? p_im[k] : 0.0);
 }
+
+void qrh_test_load_region(const char *region, qrh_fit_data d[3]) {
+  for (int md = 0; md < 3; md++) {
+    char path[256];
+    qrh_error e;
+    snprintf(path, sizeof path, QRH_TEST_DATA_DIR "/%s_%s.csv", region, qrh_fit_mode_name(md));
+    int st = qrh_fit_data_read(path, md, &d[md], &e);
+    if (st) print_error("%s\n", e.msg);
+    assert_int_equal(st, QRH_OK);
+  }
+}
+
+void qrh_test_material(qrh_material *m, const char *name, const double *p) {
+  qrh_error e;
+  const qrh_model_type *t = qrh_model_find(name);
+  assert_non_null(t);
+  int st = qrh_material_init(m, name, NULL, p, qrh_model_nparam(t), &e);
+  if (st) print_error("%s\n", e.msg);
+  assert_int_equal(st, QRH_OK);
+}

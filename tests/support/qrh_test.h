@@ -40,6 +40,15 @@ void qrh_rng_deformation(qrh_rng *r, double smin, double smax, double F[9]);
  * complex steps in parameter space through qrhi_eval_cx. */
 void qrh_test_cx_params(const qrh_material *m, const double *p_im, qrh_cx *pc);
 
+/* The shipped brain-tissue data (tests run from the repository root). */
+#define QRH_TEST_DATA_DIR "verification/data/brain"
+/* Read QRH_TEST_DATA_DIR/REGION_{tension,compression,shear}.csv into d[0..2]; fails the
+ * test with the reader's message otherwise. */
+void qrh_test_load_region(const char *region, qrh_fit_data d[3]);
+/* qrh_material_init of the registry model name with parameters p (the model's count);
+ * fails the test with the library's message otherwise. */
+void qrh_test_material(qrh_material *m, const char *name, const double *p);
+
 /* Record a measured worst error in the test log ("MEASURED name value"), grep-able for
  * closing notes. */
 void qrh_report(const char *name, double value);
